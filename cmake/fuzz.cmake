@@ -2,7 +2,8 @@
 #   CC=clang cmake -S . -B build-fuzz -DBRISTLE_FUZZ=ON -DBRISTLE_WITH_RENDER=OFF
 # Everything is instrumented for coverage and built with ASan + UBSan; each harness
 # tests/fuzz/fuzz_<name>.c becomes an executable fuzz_<name>: fuzz_scene (the scene parser),
-# fuzz_csv and fuzz_json (the run-directory readers of `bristle plot`). scripts/fuzz.sh runs
+# fuzz_csv and fuzz_json (the run-directory readers of src/io/read.c: `bristle plot`, `bristle
+# merge`). scripts/fuzz.sh runs
 # them with the seeds of tests/fuzz/seeds/<name>.
 option(BRISTLE_FUZZ "Build the libFuzzer harnesses (clang only)" OFF)
 if(BRISTLE_FUZZ)
@@ -20,10 +21,5 @@ if(BRISTLE_FUZZ)
     target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_libraries(${name} PRIVATE bristle_lib)
-    # fuzz_csv / fuzz_json test the run-directory readers of src/plot; without the plot
-    # module in bristle_lib they are compiled in directly (run_reader.c needs no cairo)
-    if(NOT BRISTLE_HAVE_PLOT AND name MATCHES "^fuzz_(csv|json)$")
-      target_sources(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src/plot/run_reader.c)
-    endif()
   endforeach()
 endif()

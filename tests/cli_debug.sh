@@ -55,7 +55,9 @@ csv_col() { # csv_col FILE NAME: the column's values (data rows)
 }
 
 HAVE_PLOT=1
-"$BIN" plot "$TMP" --kind loop 2>&1 | grep -q "built without plots" && HAVE_PLOT=0 || true
+# captured first: under pipefail the exit code of plot would hide grep's answer
+plot_probe=$("$BIN" plot "$TMP" --kind loop 2>&1 || true)
+[[ $plot_probe == *"built without plots"* ]] && HAVE_PLOT=0
 
 # ---- increment 10 of the default scene: the stick trial fails, the event is located, slip
 run_bristle d10 debug "$SRC/scenes/default.scene" --step 10 -o d10

@@ -7,9 +7,7 @@
  * (src/plot/run_reader.c), so it runs in builds with plots.
  */
 #include "bristle/scene.h"
-#ifdef BRISTLE_HAVE_PLOT
-#include "plot/run_reader.h"
-#endif
+#include "io/read.h"
 #include "testutil.h"
 #include <dirent.h>
 #include <stdio.h>
@@ -39,40 +37,39 @@ static void replay_scene(const char *text, size_t len, const char *name)
   parse_text(text, name);
 }
 
-#ifdef BRISTLE_HAVE_PLOT
 /* A table or a message naming the file; then every column and cell as the plots read them. */
 static void replay_csv(const char *text, size_t len, const char *name)
 {
-  plot_csv csv;
+  io_csv csv;
   char err[512] = "";
-  if (plot_csv_parse(name, text, len, &csv, sizeof err, err) == 0) {
+  if (io_csv_parse(name, text, len, &csv, sizeof err, err) == 0) {
     double *col = malloc((csv.nrows ? csv.nrows : 1) * sizeof *col);
     CHECK_MSG(col != NULL, "memory");
     for (size_t c = 0; c < csv.ncols && col; c++) {
       const char *h = csv.pool + csv.cell[c];
-      CHECK_MSG(plot_csv_col(&csv, h) >= 0, "a header name is found");
-      (void)plot_csv_numbers(&csv, h, col, sizeof err, err);
+      CHECK_MSG(io_csv_col(&csv, h) >= 0, "a header name is found");
+      (void)io_csv_numbers(&csv, h, col, sizeof err, err);
       for (size_t r = 0; r < csv.nrows; r++)
-        (void)strlen(plot_csv_cell(&csv, r, (int)c));
+        (void)strlen(io_csv_cell(&csv, r, (int)c));
     }
     free(col);
-    plot_csv_free(&csv);
+    io_csv_free(&csv);
   } else {
     CHECK_MSG(strncmp(err, name, strlen(name)) == 0, "a CSV refusal names the file");
   }
 }
 
-static size_t json_walk(const plot_json *js, size_t node, int depth)
+static size_t json_walk(const io_jdoc *js, size_t node, int depth)
 {
-  if (node == PJ_NONE)
+  if (node == IO_J_NONE)
     return 0;
-  CHECK_MSG(node < js->n && depth <= PLOT_JSON_MAX_DEPTH + 1, "node in range, depth bounded");
+  CHECK_MSG(node < js->n && depth <= IO_JDOC_MAX_DEPTH + 1, "node in range, depth bounded");
   if (node >= js->n)
     return 0;
   size_t n = 1;
-  (void)plot_json_number(js, node, 0);
-  (void)strlen(plot_json_string(js, node, ""));
-  for (size_t c = js->nodes[node].type >= PJ_ARRAY ? js->nodes[node].first : PJ_NONE; c != PJ_NONE;
+  (void)io_jdoc_number(js, node, 0);
+  (void)strlen(io_jdoc_string(js, node, ""));
+  for (size_t c = js->nodes[node].type >= IO_J_ARRAY ? js->nodes[node].first : IO_J_NONE; c != IO_J_NONE;
        c = js->nodes[c].next)
     n += json_walk(js, c, depth + 1);
   return n;
@@ -80,16 +77,15 @@ static size_t json_walk(const plot_json *js, size_t node, int depth)
 
 static void replay_json(const char *text, size_t len, const char *name)
 {
-  plot_json js;
+  io_jdoc js;
   char err[512] = "";
-  if (plot_json_parse(name, text, len, &js, sizeof err, err) == 0) {
+  if (io_jdoc_parse(name, text, len, &js, sizeof err, err) == 0) {
     CHECK_MSG(json_walk(&js, 0, 0) == js.n, "every node is reachable from the root");
-    plot_json_free(&js);
+    io_jdoc_free(&js);
   } else {
     CHECK_MSG(strncmp(err, name, strlen(name)) == 0, "a JSON refusal names the file");
   }
 }
-#endif
 
 static void replay_dir(const char *dir, replay_fn fn, int must_exist)
 {
@@ -142,7 +138,6 @@ int main(void)
   big[sizeof big - 1] = '\0';
   parse_text(big, "long-line.scene");
   replay_dir(BRISTLE_SOURCE_DIR "/tests/fuzz/regressions/scene", replay_scene, 1);
-#ifdef BRISTLE_HAVE_PLOT
   static const char *hostile_csv[] = {
     "", "\n", "a", "a,b\n1\n", "a,b\n1,2,3\n", "\"a\"\n", "a\r\n\r\n1\r\n", ",,,\n,,,\n",
     "a\n1e999\n", "a\nnan\n", "a\n0x1p3\n", "a\n \t\n", "a,a\n1,2\n",
@@ -157,9 +152,9 @@ int main(void)
   };
   for (size_t i = 0; i < sizeof hostile_json / sizeof hostile_json[0]; i++)
     replay_json(hostile_json[i], strlen(hostile_json[i]), "hostile.json");
-  char deep[PLOT_JSON_MAX_DEPTH * 4 + 8];
+  char deep[IO_JDOC_MAX_DEPTH * 4 + 8];
   size_t nd = 0;
-  for (int i = 0; i < PLOT_JSON_MAX_DEPTH * 2; i++)
+  for (int i = 0; i < IO_JDOC_MAX_DEPTH * 2; i++)
     deep[nd++] = '[';
   deep[nd] = '\0';
   replay_json(deep, nd, "deep.json");
@@ -167,8 +162,5 @@ int main(void)
   replay_dir(BRISTLE_SOURCE_DIR "/tests/fuzz/regressions/json", replay_json, 1);
   replay_dir(BRISTLE_SOURCE_DIR "/tests/fuzz/seeds/csv", replay_csv, 1);
   replay_dir(BRISTLE_SOURCE_DIR "/tests/fuzz/seeds/json", replay_json, 1);
-#else
-  printf("no plot module in this build: the CSV/JSON readers are not replayed\n");
-#endif
   return test_summary("test_fuzz_regressions");
 }

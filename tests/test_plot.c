@@ -182,11 +182,11 @@ static void test_map(void)
 
 static int csv_err(const char *text, const char *want)
 {
-  plot_csv c;
+  io_csv c;
   char err[512] = "";
-  int r = plot_csv_parse("t.csv", text, strlen(text), &c, sizeof err, err);
+  int r = io_csv_parse("t.csv", text, strlen(text), &c, sizeof err, err);
   if (r == 0)
-    plot_csv_free(&c);
+    io_csv_free(&c);
   int ok = r != 0 && strstr(err, want) != NULL;
   if (!ok)
     fprintf(stderr, "  csv: r=%d err='%s' (want '%s')\n", r, err, want);
@@ -196,20 +196,20 @@ static int csv_err(const char *text, const char *want)
 static void test_csv(void)
 {
   const char *good = "a,b,phase\n1,2.5,up\n3,-4e-3,down\r\n\n5 , 6 ,start\n";
-  plot_csv c;
+  io_csv c;
   char err[512] = "";
-  CHECK(plot_csv_parse("g.csv", good, strlen(good), &c, sizeof err, err) == 0);
+  CHECK(io_csv_parse("g.csv", good, strlen(good), &c, sizeof err, err) == 0);
   CHECK(c.ncols == 3 && c.nrows == 3);
-  CHECK(plot_csv_col(&c, "b") == 1 && plot_csv_col(&c, "zz") == -1);
-  CHECK(strcmp(plot_csv_cell(&c, 1, 2), "down") == 0);
-  CHECK(strcmp(plot_csv_cell(&c, 99, 2), "") == 0); /* out of range: empty, no crash */
+  CHECK(io_csv_col(&c, "b") == 1 && io_csv_col(&c, "zz") == -1);
+  CHECK(strcmp(io_csv_cell(&c, 1, 2), "down") == 0);
+  CHECK(strcmp(io_csv_cell(&c, 99, 2), "") == 0); /* out of range: empty, no crash */
   double v[3];
-  CHECK(plot_csv_numbers(&c, "b", v, sizeof err, err) == 0 && v[1] == -4e-3 && v[2] == 6);
-  CHECK(plot_csv_numbers(&c, "phase", v, sizeof err, err) != 0 && strstr(err, "g.csv:2") &&
+  CHECK(io_csv_numbers(&c, "b", v, sizeof err, err) == 0 && v[1] == -4e-3 && v[2] == 6);
+  CHECK(io_csv_numbers(&c, "phase", v, sizeof err, err) != 0 && strstr(err, "g.csv:2") &&
         strstr(err, "'phase'"));
-  CHECK(plot_csv_numbers(&c, "nope", v, sizeof err, err) != 0 && strstr(err, "no column 'nope'"));
-  plot_csv_free(&c);
-  plot_csv_free(&c); /* twice is fine */
+  CHECK(io_csv_numbers(&c, "nope", v, sizeof err, err) != 0 && strstr(err, "no column 'nope'"));
+  io_csv_free(&c);
+  io_csv_free(&c); /* twice is fine */
 
   CHECK(csv_err("", "empty"));
   CHECK(csv_err("\n\n", "empty"));
@@ -218,20 +218,20 @@ static void test_csv(void)
   CHECK(csv_err("a,b\n\"1\",2\n", "quoted"));
   /* NaN and Inf parse as cells but are refused as numbers, naming file:line */
   const char *nan = "a,b\n1,2\nnan,3\n";
-  CHECK(plot_csv_parse("n.csv", nan, strlen(nan), &c, sizeof err, err) == 0);
-  CHECK(plot_csv_numbers(&c, "a", v, sizeof err, err) != 0 && strstr(err, "n.csv:3") &&
+  CHECK(io_csv_parse("n.csv", nan, strlen(nan), &c, sizeof err, err) == 0);
+  CHECK(io_csv_numbers(&c, "a", v, sizeof err, err) != 0 && strstr(err, "n.csv:3") &&
         strstr(err, "not a finite number"));
-  plot_csv_free(&c);
+  io_csv_free(&c);
   const char *inf = "a\ninf\n";
-  CHECK(plot_csv_parse("i.csv", inf, strlen(inf), &c, sizeof err, err) == 0);
-  CHECK(plot_csv_numbers(&c, "a", v, sizeof err, err) != 0);
-  plot_csv_free(&c);
+  CHECK(io_csv_parse("i.csv", inf, strlen(inf), &c, sizeof err, err) == 0);
+  CHECK(io_csv_numbers(&c, "a", v, sizeof err, err) != 0);
+  io_csv_free(&c);
   const char *junk = "a\n1.5x\n";
-  CHECK(plot_csv_parse("j.csv", junk, strlen(junk), &c, sizeof err, err) == 0);
-  CHECK(plot_csv_numbers(&c, "a", v, sizeof err, err) != 0 && strstr(err, "'1.5x'"));
-  plot_csv_free(&c);
+  CHECK(io_csv_parse("j.csv", junk, strlen(junk), &c, sizeof err, err) == 0);
+  CHECK(io_csv_numbers(&c, "a", v, sizeof err, err) != 0 && strstr(err, "'1.5x'"));
+  io_csv_free(&c);
   /* a huge line */
-  size_t n = PLOT_CSV_MAX_LINE + 100;
+  size_t n = IO_CSV_MAX_LINE + 100;
   char *big = malloc(n + 16);
   memcpy(big, "a\n", 2);
   memset(big + 2, '7', n);
@@ -245,18 +245,18 @@ static void test_csv(void)
   free(big);
   /* an embedded NUL */
   char nul[] = "a,b\n1,\0\n";
-  CHECK(plot_csv_parse("z.csv", nul, sizeof nul - 1, &c, sizeof err, err) != 0 && strstr(err, "NUL"));
+  CHECK(io_csv_parse("z.csv", nul, sizeof nul - 1, &c, sizeof err, err) != 0 && strstr(err, "NUL"));
   /* a missing file */
-  CHECK(plot_csv_read("/nonexistent/x.csv", &c, sizeof err, err) != 0 && strstr(err, "/nonexistent/x.csv"));
+  CHECK(io_csv_read("/nonexistent/x.csv", &c, sizeof err, err) != 0 && strstr(err, "/nonexistent/x.csv"));
 }
 
 static int json_err(const char *text, const char *want)
 {
-  plot_json js;
+  io_jdoc js;
   char err[512] = "";
-  int r = plot_json_parse("t.json", text, strlen(text), &js, sizeof err, err);
+  int r = io_jdoc_parse("t.json", text, strlen(text), &js, sizeof err, err);
   if (r == 0)
-    plot_json_free(&js);
+    io_jdoc_free(&js);
   int ok = r != 0 && strstr(err, want) != NULL;
   if (!ok)
     fprintf(stderr, "  json: r=%d err='%s' (want '%s')\n", r, err, want);
@@ -268,21 +268,21 @@ static void test_json(void)
   const char *good = "{ \"title\": \"x \\\"y\\\" \\u00b5\\ud83d\\ude00\", \"units\": {\"force\": \"lb\"},\n"
                      "  \"cases\": [ {\"name\": \"a\", \"mu_s\": 0.21, \"failed\": false, \"h\": null},\n"
                      "             {\"name\": \"b\", \"mu_s\": -1.5e-3, \"failed\": true} ], \"e\": [] }";
-  plot_json js;
+  io_jdoc js;
   char err[512] = "";
-  CHECK(plot_json_parse("g.json", good, strlen(good), &js, sizeof err, err) == 0);
-  CHECK(strcmp(plot_json_string(&js, plot_json_get(&js, 0, "title"), ""), "x \"y\" \xc2\xb5\xf0\x9f\x98\x80") == 0);
-  size_t cases = plot_json_get(&js, 0, "cases");
-  CHECK(plot_json_count(&js, cases) == 2);
-  size_t b = plot_json_at(&js, cases, 1);
-  CHECK(plot_json_number(&js, plot_json_get(&js, b, "mu_s"), 0) == -1.5e-3);
-  CHECK(plot_json_number(&js, plot_json_get(&js, b, "failed"), 0) == 1);
-  CHECK(isnan(plot_json_number(&js, plot_json_get(&js, plot_json_at(&js, cases, 0), "h"), NAN)));
-  CHECK(plot_json_at(&js, cases, 5) == PJ_NONE);
-  CHECK(plot_json_get(&js, cases, "x") == PJ_NONE); /* not an object */
-  CHECK(plot_json_count(&js, plot_json_get(&js, 0, "e")) == 0);
-  CHECK(strcmp(plot_json_string(&js, plot_json_get(&js, plot_json_get(&js, 0, "units"), "force"), ""), "lb") == 0);
-  plot_json_free(&js);
+  CHECK(io_jdoc_parse("g.json", good, strlen(good), &js, sizeof err, err) == 0);
+  CHECK(strcmp(io_jdoc_string(&js, io_jdoc_get(&js, 0, "title"), ""), "x \"y\" \xc2\xb5\xf0\x9f\x98\x80") == 0);
+  size_t cases = io_jdoc_get(&js, 0, "cases");
+  CHECK(io_jdoc_count(&js, cases) == 2);
+  size_t b = io_jdoc_at(&js, cases, 1);
+  CHECK(io_jdoc_number(&js, io_jdoc_get(&js, b, "mu_s"), 0) == -1.5e-3);
+  CHECK(io_jdoc_number(&js, io_jdoc_get(&js, b, "failed"), 0) == 1);
+  CHECK(isnan(io_jdoc_number(&js, io_jdoc_get(&js, io_jdoc_at(&js, cases, 0), "h"), NAN)));
+  CHECK(io_jdoc_at(&js, cases, 5) == IO_J_NONE);
+  CHECK(io_jdoc_get(&js, cases, "x") == IO_J_NONE); /* not an object */
+  CHECK(io_jdoc_count(&js, io_jdoc_get(&js, 0, "e")) == 0);
+  CHECK(strcmp(io_jdoc_string(&js, io_jdoc_get(&js, io_jdoc_get(&js, 0, "units"), "force"), ""), "lb") == 0);
+  io_jdoc_free(&js);
 
   CHECK(json_err("", "unexpected end"));
   CHECK(json_err("{\"a\": [1, 2,", "unexpected end"));           /* truncated */
@@ -305,7 +305,7 @@ static void test_json(void)
   memset(deep, '[', 4000);
   deep[4000] = '\0';
   CHECK(json_err(deep, "nested too deeply"));
-  CHECK(plot_json_read("/nonexistent/s.json", &js, sizeof err, err) != 0 && strstr(err, "/nonexistent/s.json"));
+  CHECK(io_jdoc_read("/nonexistent/s.json", &js, sizeof err, err) != 0 && strstr(err, "/nonexistent/s.json"));
 }
 
 /* ---- rendering ---- */
@@ -1263,14 +1263,14 @@ static void check_png_series(const char *tag, const bristle_figure *fig, const p
 
 /* ---- expected series from the run's files ---- */
 
-static int csv_num(const plot_csv *c, size_t r, const char *col, double *v)
+static int csv_num(const io_csv *c, size_t r, const char *col, double *v)
 {
-  int k = plot_csv_col(c, col);
+  int k = io_csv_col(c, col);
   *v = NAN;
   if (k < 0)
     return 0;
   char *end;
-  const char *t = plot_csv_cell(c, r, k);
+  const char *t = io_csv_cell(c, r, k);
   *v = strtod(t, &end);
   return *t && !*end;
 }
@@ -1278,12 +1278,12 @@ static int csv_num(const plot_csv *c, size_t r, const char *col, double *v)
 static void expect_path_kind(const plot_run *run, int loop, ser_list *L)
 {
   for (size_t i = 0; i < run->ncases; i++) {
-    const plot_csv *c = &run->cases[i].path;
+    const io_csv *c = &run->cases[i].path;
     size_t n = c->nrows;
     double *sx = malloc((2 * n + 1) * sizeof *sx), *sy = malloc((2 * n + 1) * sizeof *sy);
     double *jx = malloc((3 * n + 1) * sizeof *jx), *jy = malloc((3 * n + 1) * sizeof *jy);
     size_t ns = 0, nj = 0;
-    int kc = plot_csv_col(c, "kind");
+    int kc = io_csv_col(c, "kind");
     for (size_t k = 0; k < n; k++) {
       double x, y;
       if (loop) {
@@ -1297,8 +1297,8 @@ static void expect_path_kind(const plot_run *run, int loop, ser_list *L)
       sx[ns] = x;
       sy[ns++] = y;
       /* a slip jump: a slip_start row followed by its slip_end row */
-      if (k + 1 < n && strcmp(plot_csv_cell(c, k, kc), "slip_start") == 0 &&
-          strcmp(plot_csv_cell(c, k + 1, kc), "slip_end") == 0) {
+      if (k + 1 < n && strcmp(io_csv_cell(c, k, kc), "slip_start") == 0 &&
+          strcmp(io_csv_cell(c, k + 1, kc), "slip_end") == 0) {
         sx[ns] = sy[ns] = NAN;
         ns++;
         double x2, y2;
@@ -1382,9 +1382,9 @@ static void expect_convergence(const plot_run *run, ser_list *L)
 {
   static const char *const qn[3] = { "iterations", "time_s", "residual" };
   for (size_t i = 0; i < run->ncases; i++) {
-    const plot_csv *c = &run->cases[i].steps;
+    const io_csv *c = &run->cases[i].steps;
     size_t n = c->nrows;
-    int pc = plot_csv_col(c, "phase");
+    int pc = io_csv_col(c, "phase");
     for (int q = 0; q < 3; q++) {
       double *x = malloc((n + 1) * sizeof *x), *yu = malloc((n + 1) * sizeof *yu),
              *yd = malloc((n + 1) * sizeof *yd), *rx = malloc((n + 1) * sizeof *rx),
@@ -1397,7 +1397,7 @@ static void expect_convergence(const plot_run *run, ser_list *L)
         csv_num(c, k, "halvings", &hv);
         if (q == 2 && !(v > 0))
           v = NAN; /* exact zeros are not drawn on the log axis (docs/plotting.md) */
-        int down = pc >= 0 && strcmp(plot_csv_cell(c, k, pc), "down") == 0;
+        int down = pc >= 0 && strcmp(io_csv_cell(c, k, pc), "down") == 0;
         ndown += down;
         yu[k] = down ? NAN : v;
         yd[k] = down ? v : NAN;
@@ -1438,13 +1438,13 @@ static void expect_validation(const plot_run *run, ser_list *L)
   int multi = run->ncases > 1;
   for (size_t i = 0; i < run->ncases; i++) {
     const plot_case *pc = &run->cases[i];
-    const plot_csv *c = &pc->steps;
+    const io_csv *c = &pc->steps;
     size_t n = c->nrows, m = 0;
-    int ph = plot_csv_col(c, "phase");
+    int ph = io_csv_col(c, "phase");
     double *P = malloc((n + 1) * sizeof *P), *u = malloc((n + 1) * sizeof *u), *v = malloc((n + 1) * sizeof *v);
     double pmax = 0;
     for (size_t k = 0; k < n; k++) {
-      if (ph >= 0 && strcmp(plot_csv_cell(c, k, ph), "down") == 0)
+      if (ph >= 0 && strcmp(io_csv_cell(c, k, ph), "down") == 0)
         continue; /* the loading branch */
       csv_num(c, k, "Pbar", &P[m]);
       csv_num(c, k, "tip_y_bar", &u[m]);
@@ -1494,30 +1494,30 @@ static void expect_work_precision(const char *dir, ser_list *L)
   char a[600], p[600], err[600];
   snprintf(a, sizeof a, "%s/accuracy.csv", dir);
   snprintf(p, sizeof p, "%s/pareto.csv", dir);
-  plot_csv acc, par;
-  if (!CHECK(plot_csv_read(a, &acc, sizeof err, err) == 0))
+  io_csv acc, par;
+  if (!CHECK(io_csv_read(a, &acc, sizeof err, err) == 0))
     return;
-  if (!CHECK(plot_csv_read(p, &par, sizeof err, err) == 0)) {
-    plot_csv_free(&acc);
+  if (!CHECK(io_csv_read(p, &par, sizeof err, err) == 0)) {
+    io_csv_free(&acc);
     return;
   }
-  int ci = plot_csv_col(&acc, "integrator"), cm = plot_csv_col(&acc, "mode"), cq = plot_csv_col(&acc, "quantity"),
-      cs = plot_csv_col(&acc, "status"), pq = plot_csv_col(&par, "quantity");
+  int ci = io_csv_col(&acc, "integrator"), cm = io_csv_col(&acc, "mode"), cq = io_csv_col(&acc, "quantity"),
+      cs = io_csv_col(&acc, "status"), pq = io_csv_col(&par, "quantity");
   const char *qs[8], *gi[16], *gm[16];
   size_t nq = 0, ng = 0, n = acc.nrows;
   for (size_t k = 0; k < n; k++) {
-    const char *q = plot_csv_cell(&acc, k, cq);
+    const char *q = io_csv_cell(&acc, k, cq);
     size_t j = 0;
     while (j < nq && strcmp(qs[j], q))
       j++;
     if (j == nq && nq < 8)
       qs[nq++] = q;
-    for (j = 0; j < ng && (strcmp(gi[j], plot_csv_cell(&acc, k, ci)) || strcmp(gm[j], plot_csv_cell(&acc, k, cm)));
+    for (j = 0; j < ng && (strcmp(gi[j], io_csv_cell(&acc, k, ci)) || strcmp(gm[j], io_csv_cell(&acc, k, cm)));
          j++)
       ;
     if (j == ng && ng < 16) {
-      gi[ng] = plot_csv_cell(&acc, k, ci);
-      gm[ng++] = plot_csv_cell(&acc, k, cm);
+      gi[ng] = io_csv_cell(&acc, k, ci);
+      gm[ng++] = io_csv_cell(&acc, k, cm);
     }
   }
   double *x = malloc((n + par.nrows + 1) * sizeof *x), *y = malloc((n + par.nrows + 1) * sizeof *y);
@@ -1526,7 +1526,7 @@ static void expect_work_precision(const char *dir, ser_list *L)
     size_t m = 0;
     for (size_t k = 0; k < par.nrows; k++) {
       double e, t;
-      if (strcmp(plot_csv_cell(&par, k, pq), qs[q]) || !csv_num(&par, k, "error", &e) ||
+      if (strcmp(io_csv_cell(&par, k, pq), qs[q]) || !csv_num(&par, k, "error", &e) ||
           !csv_num(&par, k, "time_s", &t) || !(e > 0) || !(t > 0))
         continue;
       x[m] = t, y[m++] = e;
@@ -1548,8 +1548,8 @@ static void expect_work_precision(const char *dir, ser_list *L)
       m = 0;
       for (size_t k = 0; k < n; k++) {
         double e, t;
-        if (strcmp(plot_csv_cell(&acc, k, cq), qs[q]) || strcmp(plot_csv_cell(&acc, k, ci), gi[g]) ||
-            strcmp(plot_csv_cell(&acc, k, cm), gm[g]) || strcmp(plot_csv_cell(&acc, k, cs), "ok") ||
+        if (strcmp(io_csv_cell(&acc, k, cq), qs[q]) || strcmp(io_csv_cell(&acc, k, ci), gi[g]) ||
+            strcmp(io_csv_cell(&acc, k, cm), gm[g]) || strcmp(io_csv_cell(&acc, k, cs), "ok") ||
             !csv_num(&acc, k, "error", &e) || !csv_num(&acc, k, "time_s", &t) || !(e > 0) || !(t > 0))
           continue;
         x[m] = t, y[m++] = e;
@@ -1568,8 +1568,8 @@ static void expect_work_precision(const char *dir, ser_list *L)
     }
   }
   free(x), free(y);
-  plot_csv_free(&acc);
-  plot_csv_free(&par);
+  io_csv_free(&acc);
+  io_csv_free(&par);
 }
 
 /* ---- XML ---- */

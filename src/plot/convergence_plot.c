@@ -44,7 +44,7 @@ bristle_figure *plot_convergence_figure(const plot_run *run, const bristle_plot_
       return NULL;
     }
     size_t n = c->steps.nrows;
-    int pcol = plot_csv_col(&c->steps, "phase");
+    int pcol = io_csv_col(&c->steps, "phase");
     /* split into loading / unloading series (NaN where the other phase is) */
     double *yu[3], *yd[3], *rx = malloc((n + 1) * sizeof *rx), *ry = malloc((n + 1) * sizeof *ry);
     double *sx = malloc((3 * n + 1) * sizeof *sx), *sy = malloc((3 * n + 1) * sizeof *sy);
@@ -74,7 +74,7 @@ bristle_figure *plot_convergence_figure(const plot_run *run, const bristle_plot_
         status = BRISTLE_EINVAL;
       }
     for (size_t k = 0; ok && k < n && status == BRISTLE_OK; k++) {
-      int is_down = pcol >= 0 && strcmp(plot_csv_cell(&c->steps, k, pcol), "down") == 0;
+      int is_down = pcol >= 0 && strcmp(io_csv_cell(&c->steps, k, pcol), "down") == 0;
       any_down |= is_down;
       double v[3] = { col[1][k], col[2][k], col[3][k] > 0 ? col[3][k] : NAN };
       for (int q = 0; q < 3; q++) {

@@ -36,13 +36,13 @@ static int path_load(const plot_case *c, const char *xcol, double sx, const char
                      path_xy *p, size_t errlen, char *err)
 {
   memset(p, 0, sizeof *p);
-  const plot_csv *csv = &c->path;
+  const io_csv *csv = &c->path;
   const char *names[] = { xcol, ycol, NULL };
   double *cols[2];
   if (plot_columns(csv, names, cols, errlen, err))
     return 1;
-  int kcol = plot_csv_col(csv, "kind"), pcol = plot_csv_col(csv, "phase"),
-      scol = plot_csv_col(csv, "state");
+  int kcol = io_csv_col(csv, "kind"), pcol = io_csv_col(csv, "phase"),
+      scol = io_csv_col(csv, "state");
   if (kcol < 0) {
     plot_columns_free(cols, 2);
     return plot_err(errlen, err, "%s:%zu: no column 'kind' in the header", csv->name, csv->line[0]);
@@ -62,13 +62,13 @@ static int path_load(const plot_case *c, const char *xcol, double sx, const char
   for (size_t k = 0; k < n; k++) {
     p->x[k] *= sx;
     p->y[k] *= sy;
-    const char *ph = pcol >= 0 ? plot_csv_cell(csv, k, pcol) : "";
+    const char *ph = pcol >= 0 ? io_csv_cell(csv, k, pcol) : "";
     p->phase[k] = strcmp(ph, "start") == 0 ? 0 : strcmp(ph, "up") == 0 ? 1 : strcmp(ph, "down") == 0 ? 2 : 3;
-    const char *kd = plot_csv_cell(csv, k, kcol);
+    const char *kd = io_csv_cell(csv, k, kcol);
     p->kind[k] = strcmp(kd, "slip_start") == 0 ? 1 : strcmp(kd, "slip_end") == 0 ? 2 : 0;
-    p->slipping[k] = scol >= 0 && strcmp(plot_csv_cell(csv, k, scol), "slip") == 0;
-    if (k + 1 < n && strcmp(plot_csv_cell(csv, k, kcol), "slip_start") == 0 &&
-        strcmp(plot_csv_cell(csv, k + 1, kcol), "slip_end") == 0)
+    p->slipping[k] = scol >= 0 && strcmp(io_csv_cell(csv, k, scol), "slip") == 0;
+    if (k + 1 < n && strcmp(io_csv_cell(csv, k, kcol), "slip_start") == 0 &&
+        strcmp(io_csv_cell(csv, k + 1, kcol), "slip_end") == 0)
       p->jump_after[k] = 1;
   }
   return 0;

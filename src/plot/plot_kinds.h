@@ -33,7 +33,7 @@ void plot_escape(const char *s, size_t size, char *buf);
 void plot_title_markup(const char *s, size_t size, char *buf);
 /* numeric columns of a CSV into malloc'ed arrays (one per name, NULL-terminated list);
    0 or nonzero with err */
-int plot_columns(const plot_csv *csv, const char *const *names, double **out, size_t errlen, char *err);
+int plot_columns(const io_csv *csv, const char *const *names, double **out, size_t errlen, char *err);
 void plot_columns_free(double **cols, size_t n);
 /* the style of case i of n (colours cycle the palette, skipping yellow) */
 void plot_case_style(size_t i, bristle_plot_style *st);

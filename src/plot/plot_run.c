@@ -190,7 +190,7 @@ void plot_columns_free(double **cols, size_t n)
   }
 }
 
-int plot_columns(const plot_csv *csv, const char *const *names, double **out, size_t errlen, char *err)
+int plot_columns(const io_csv *csv, const char *const *names, double **out, size_t errlen, char *err)
 {
   size_t n = 0;
   while (names[n])
@@ -203,7 +203,7 @@ int plot_columns(const plot_csv *csv, const char *const *names, double **out, si
       plot_columns_free(out, n);
       return plot_err(errlen, err, "out of memory");
     }
-    if (plot_csv_numbers(csv, names[i], out[i], errlen, err)) {
+    if (io_csv_numbers(csv, names[i], out[i], errlen, err)) {
       plot_columns_free(out, n);
       return 1;
     }

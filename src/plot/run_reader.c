@@ -1,6 +1,6 @@
 /*
- * run_reader.c — bounded CSV and JSON readers and the run-directory loader
- * (run_reader.h). Every failure is a message naming FILE:LINE, never a crash.
+ * run_reader.c — the run-directory loader (run_reader.h). Every failure is a message
+ * naming FILE:LINE, never a crash.
  */
 #include "plot/run_reader.h"
 #include <errno.h>
@@ -23,616 +23,13 @@ static int set_err(size_t errlen, char *err, const char *fmt, ...)
   return 1;
 }
 
-/* Read a whole regular file, at most PLOT_MAX_FILE bytes, NUL-terminated. */
-static char *slurp(const char *path, size_t *len, size_t errlen, char *err)
-{
-  struct stat st;
-  if (stat(path, &st) != 0) {
-    set_err(errlen, err, "%s: %s", path, strerror(errno));
-    return NULL;
-  }
-  if (!S_ISREG(st.st_mode)) {
-    set_err(errlen, err, "%s: not a regular file", path);
-    return NULL;
-  }
-  if ((uintmax_t)st.st_size > PLOT_MAX_FILE) {
-    set_err(errlen, err, "%s: file too large (%jd bytes; at most %zu)", path, (intmax_t)st.st_size,
-            PLOT_MAX_FILE);
-    return NULL;
-  }
-  FILE *fp = fopen(path, "rb");
-  if (!fp) {
-    set_err(errlen, err, "%s: %s", path, strerror(errno));
-    return NULL;
-  }
-  size_t cap = (size_t)st.st_size + 1;
-  char *buf = malloc(cap);
-  if (!buf) {
-    fclose(fp);
-    set_err(errlen, err, "%s: out of memory", path);
-    return NULL;
-  }
-  size_t n = fread(buf, 1, cap - 1, fp);
-  int bad = ferror(fp);
-  fclose(fp);
-  if (bad) {
-    free(buf);
-    set_err(errlen, err, "%s: read error", path);
-    return NULL;
-  }
-  buf[n] = '\0';
-  *len = n;
-  return buf;
-}
-
-/* ---- CSV ------------------------------------------------------------------ */
-
-void plot_csv_free(plot_csv *csv)
-{
-  if (!csv)
-    return;
-  free(csv->pool);
-  free(csv->cell);
-  free(csv->line);
-  memset(csv, 0, sizeof *csv);
-}
-
-int plot_csv_parse(const char *name, const char *text, size_t len, plot_csv *csv, size_t errlen,
-                   char *err)
-{
-  memset(csv, 0, sizeof *csv);
-  snprintf(csv->name, sizeof csv->name, "%s", name ? name : "(csv)");
-  if (!text || len == 0)
-    return set_err(errlen, err, "%s:1: empty file (expected a header line)", csv->name);
-  if (len > PLOT_MAX_FILE)
-    return set_err(errlen, err, "%s: too large", csv->name);
-  /* upper bounds: rows <= newlines + 1, cells <= len + rows */
-  size_t lines = 1;
-  for (size_t i = 0; i < len; i++)
-    if (text[i] == '\n')
-      lines++;
-  csv->pool = malloc(len + lines + 1);
-  csv->line = malloc(lines * sizeof *csv->line);
-  if (!csv->pool || !csv->line) {
-    plot_csv_free(csv);
-    return set_err(errlen, err, "%s: out of memory", name);
-  }
-  size_t pool_n = 0, cells_cap = 0, ncells = 0, row = 0;
-  size_t lineno = 0;
-  size_t pos = 0;
-  while (pos < len) {
-    lineno++;
-    size_t end = pos;
-    while (end < len && text[end] != '\n')
-      end++;
-    size_t next = end < len ? end + 1 : end;
-    size_t l = end - pos;
-    if (l > 0 && text[pos + l - 1] == '\r')
-      l--;
-    if (end - pos > PLOT_CSV_MAX_LINE) {
-      plot_csv_free(csv);
-      return set_err(errlen, err, "%s:%zu: line longer than %zu bytes", name, lineno,
-                     PLOT_CSV_MAX_LINE);
-    }
-    if (l == 0) { /* blank lines are skipped */
-      pos = next;
-      continue;
-    }
-    if (memchr(text + pos, '\0', l)) {
-      plot_csv_free(csv);
-      return set_err(errlen, err, "%s:%zu: NUL byte in a text file", name, lineno);
-    }
-    /* split on commas (the writer never quotes; a quote is an error) */
-    if (memchr(text + pos, '"', l)) {
-      plot_csv_free(csv);
-      return set_err(errlen, err, "%s:%zu: quoted fields are not supported", name, lineno);
-    }
-    size_t ncol = 1;
-    for (size_t i = 0; i < l; i++)
-      if (text[pos + i] == ',')
-        ncol++;
-    if (row == 0) {
-      if (ncol > PLOT_CSV_MAX_COLS) {
-        plot_csv_free(csv);
-        return set_err(errlen, err, "%s:%zu: %zu columns (at most %d)", name, lineno, ncol,
-                       PLOT_CSV_MAX_COLS);
-      }
-      csv->ncols = ncol;
-    } else if (ncol != csv->ncols) {
-      size_t nc = csv->ncols;
-      plot_csv_free(csv);
-      return set_err(errlen, err, "%s:%zu: %zu fields, the header has %zu (truncated or malformed row)",
-                     name, lineno, ncol, nc);
-    }
-    if (ncells + ncol > cells_cap) {
-      size_t cap = cells_cap ? cells_cap * 2 : 256;
-      while (cap < ncells + ncol)
-        cap *= 2;
-      size_t *c = realloc(csv->cell, cap * sizeof *c);
-      if (!c) {
-        plot_csv_free(csv);
-        return set_err(errlen, err, "%s: out of memory", name);
-      }
-      csv->cell = c;
-      cells_cap = cap;
-    }
-    size_t start = pos;
-    for (size_t i = 0; i <= l; i++) {
-      if (i == l || text[pos + i] == ',') {
-        size_t a = start, b = pos + i;
-        while (a < b && (text[a] == ' ' || text[a] == '\t'))
-          a++;
-        while (b > a && (text[b - 1] == ' ' || text[b - 1] == '\t'))
-          b--;
-        csv->cell[ncells++] = pool_n;
-        memcpy(csv->pool + pool_n, text + a, b - a);
-        pool_n += b - a;
-        csv->pool[pool_n++] = '\0';
-        start = pos + i + 1;
-      }
-    }
-    csv->line[row++] = lineno;
-    pos = next;
-  }
-  if (row == 0) {
-    plot_csv_free(csv);
-    return set_err(errlen, err, "%s:1: empty file (expected a header line)", name);
-  }
-  csv->nrows = row - 1;
-  return 0;
-}
-
-int plot_csv_read(const char *path, plot_csv *csv, size_t errlen, char *err)
-{
-  size_t len = 0;
-  memset(csv, 0, sizeof *csv);
-  char *text = slurp(path, &len, errlen, err);
-  if (!text)
-    return 1;
-  int r = plot_csv_parse(path, text, len, csv, errlen, err);
-  free(text);
-  return r;
-}
-
-int plot_csv_col(const plot_csv *csv, const char *name)
-{
-  for (size_t c = 0; c < csv->ncols; c++)
-    if (strcmp(csv->pool + csv->cell[c], name) == 0)
-      return (int)c;
-  return -1;
-}
-
-const char *plot_csv_cell(const plot_csv *csv, size_t row, int col)
-{
-  if (row >= csv->nrows || col < 0 || (size_t)col >= csv->ncols)
-    return "";
-  return csv->pool + csv->cell[(row + 1) * csv->ncols + (size_t)col];
-}
-
-int plot_csv_numbers(const plot_csv *csv, const char *name, double *out, size_t errlen, char *err)
-{
-  int c = plot_csv_col(csv, name);
-  if (c < 0)
-    return set_err(errlen, err, "%s:%zu: no column '%s' in the header", csv->name,
-                   csv->line ? csv->line[0] : (size_t)1, name);
-  for (size_t r = 0; r < csv->nrows; r++) {
-    const char *s = plot_csv_cell(csv, r, c);
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || *end != '\0' || !isfinite(v)) {
-      return set_err(errlen, err, "%s:%zu: column '%s': '%.40s' is not a finite number", csv->name,
-                     csv->line[r + 1], name, s);
-    }
-    out[r] = v;
-  }
-  return 0;
-}
-
-/* ---- JSON ----------------------------------------------------------------- */
-
-typedef struct {
-  const char *name;
-  const char *s, *end, *p;
-  plot_json *js;
-  size_t errlen;
-  char *err;
-  int failed;
-} jparser;
-
-static void jpos(const jparser *P, size_t *line, size_t *col)
-{
-  *line = 1;
-  *col = 1;
-  for (const char *q = P->s; q < P->p && q < P->end; q++) {
-    if (*q == '\n') {
-      (*line)++;
-      *col = 1;
-    } else {
-      (*col)++;
-    }
-  }
-}
-
-static size_t jfail(jparser *P, const char *what)
-{
-  if (!P->failed) {
-    size_t line, col;
-    jpos(P, &line, &col);
-    set_err(P->errlen, P->err, "%s:%zu:%zu: %s", P->name, line, col, what);
-    P->failed = 1;
-  }
-  return PJ_NONE;
-}
-
-static void jws(jparser *P)
-{
-  while (P->p < P->end && (*P->p == ' ' || *P->p == '\t' || *P->p == '\n' || *P->p == '\r'))
-    P->p++;
-}
-
-static size_t jnode(jparser *P, plot_json_type t)
-{
-  plot_json *js = P->js;
-  if (js->n == js->cap) {
-    size_t cap = js->cap ? js->cap * 2 : 64;
-    plot_json_node *nn = realloc(js->nodes, cap * sizeof *nn);
-    if (!nn)
-      return jfail(P, "out of memory");
-    js->nodes = nn;
-    js->cap = cap;
-  }
-  plot_json_node *nd = &js->nodes[js->n];
-  memset(nd, 0, sizeof *nd);
-  nd->type = t;
-  nd->key = nd->first = nd->next = nd->str = PJ_NONE;
-  return js->n++;
-}
-
-static int pool_put(jparser *P, const char *s, size_t n)
-{
-  plot_json *js = P->js;
-  if (js->pool_n + n + 1 > js->pool_cap) {
-    size_t cap = js->pool_cap ? js->pool_cap * 2 : 1024;
-    while (cap < js->pool_n + n + 1)
-      cap *= 2;
-    char *np = realloc(js->pool, cap);
-    if (!np)
-      return 0;
-    js->pool = np;
-    js->pool_cap = cap;
-  }
-  memcpy(js->pool + js->pool_n, s, n);
-  js->pool_n += n;
-  return 1;
-}
-
-static void utf8_put(char *o, size_t *n, unsigned cp)
-{
-  if (cp < 0x80) {
-    o[(*n)++] = (char)cp;
-  } else if (cp < 0x800) {
-    o[(*n)++] = (char)(0xC0 | (cp >> 6));
-    o[(*n)++] = (char)(0x80 | (cp & 0x3F));
-  } else if (cp < 0x10000) {
-    o[(*n)++] = (char)(0xE0 | (cp >> 12));
-    o[(*n)++] = (char)(0x80 | ((cp >> 6) & 0x3F));
-    o[(*n)++] = (char)(0x80 | (cp & 0x3F));
-  } else {
-    o[(*n)++] = (char)(0xF0 | (cp >> 18));
-    o[(*n)++] = (char)(0x80 | ((cp >> 12) & 0x3F));
-    o[(*n)++] = (char)(0x80 | ((cp >> 6) & 0x3F));
-    o[(*n)++] = (char)(0x80 | (cp & 0x3F));
-  }
-}
-
-static int hex4(const char *p, unsigned *v)
-{
-  *v = 0;
-  for (int i = 0; i < 4; i++) {
-    char c = p[i];
-    unsigned d = (c >= '0' && c <= '9') ? (unsigned)(c - '0')
-                 : (c >= 'a' && c <= 'f') ? (unsigned)(c - 'a' + 10)
-                 : (c >= 'A' && c <= 'F') ? (unsigned)(c - 'A' + 10)
-                                          : 16u;
-    if (d > 15)
-      return 0;
-    *v = *v * 16 + d;
-  }
-  return 1;
-}
-
-/* a string at P->p (which is '"'); its pool offset, or PJ_NONE */
-static size_t jstring(jparser *P)
-{
-  P->p++;
-  size_t off = P->js->pool_n;
-  char tmp[8];
-  while (1) {
-    if (P->p >= P->end)
-      return jfail(P, "unterminated string");
-    unsigned char c = (unsigned char)*P->p;
-    if (c == '"') {
-      P->p++;
-      break;
-    }
-    if (c < 0x20)
-      return jfail(P, "control character in a string");
-    if (c == '\\') {
-      if (P->p + 1 >= P->end)
-        return jfail(P, "unterminated string");
-      char e = P->p[1];
-      size_t n = 0;
-      const char *map = "\"\\/bfnrt", *rep = "\"\\/\b\f\n\r\t";
-      const char *m = strchr(map, e);
-      if (e && m) {
-        tmp[n++] = rep[m - map];
-        P->p += 2;
-      } else if (e == 'u') {
-        unsigned cp;
-        if (P->end - P->p < 6 || !hex4(P->p + 2, &cp))
-          return jfail(P, "bad \\u escape");
-        P->p += 6;
-        if (cp >= 0xD800 && cp < 0xDC00) {
-          unsigned lo;
-          if (P->end - P->p >= 6 && P->p[0] == '\\' && P->p[1] == 'u' && hex4(P->p + 2, &lo) &&
-              lo >= 0xDC00 && lo < 0xE000) {
-            cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
-            P->p += 6;
-          } else {
-            cp = 0xFFFD;
-          }
-        } else if (cp >= 0xDC00 && cp < 0xE000) {
-          cp = 0xFFFD;
-        }
-        if (cp == 0)
-          cp = 0xFFFD; /* no NULs inside C strings */
-        utf8_put(tmp, &n, cp);
-      } else {
-        return jfail(P, "bad escape in a string");
-      }
-      if (!pool_put(P, tmp, n))
-        return jfail(P, "out of memory");
-      continue;
-    }
-    if (!pool_put(P, P->p, 1))
-      return jfail(P, "out of memory");
-    P->p++;
-  }
-  if (!pool_put(P, "", 1))
-    return jfail(P, "out of memory");
-  return off;
-}
-
-static size_t jvalue(jparser *P, int depth);
-
-static size_t jcontainer(jparser *P, int depth, int object)
-{
-  size_t me = jnode(P, object ? PJ_OBJECT : PJ_ARRAY);
-  if (me == PJ_NONE)
-    return me;
-  P->p++;
-  jws(P);
-  size_t last = PJ_NONE;
-  char close = object ? '}' : ']';
-  if (P->p < P->end && *P->p == close) {
-    P->p++;
-    return me;
-  }
-  while (1) {
-    size_t key = PJ_NONE;
-    jws(P);
-    if (object) {
-      if (P->p >= P->end || *P->p != '"')
-        return jfail(P, "expected a string key");
-      key = jstring(P);
-      if (key == PJ_NONE)
-        return key;
-      jws(P);
-      if (P->p >= P->end || *P->p != ':')
-        return jfail(P, "expected ':'");
-      P->p++;
-    }
-    size_t v = jvalue(P, depth + 1);
-    if (v == PJ_NONE)
-      return v;
-    plot_json_node *nodes = P->js->nodes;
-    nodes[v].key = key;
-    if (last == PJ_NONE)
-      nodes[me].first = v;
-    else
-      nodes[last].next = v;
-    nodes[me].count++;
-    last = v;
-    jws(P);
-    if (P->p >= P->end)
-      return jfail(P, object ? "unterminated object (truncated file?)" : "unterminated array (truncated file?)");
-    if (*P->p == ',') {
-      P->p++;
-      continue;
-    }
-    if (*P->p == close) {
-      P->p++;
-      return me;
-    }
-    return jfail(P, object ? "expected ',' or '}'" : "expected ',' or ']'");
-  }
-}
-
-static size_t jvalue(jparser *P, int depth)
-{
-  if (depth > PLOT_JSON_MAX_DEPTH)
-    return jfail(P, "nested too deeply");
-  jws(P);
-  if (P->p >= P->end)
-    return jfail(P, "unexpected end of file (truncated?)");
-  char c = *P->p;
-  if (c == '{' || c == '[')
-    return jcontainer(P, depth, c == '{');
-  if (c == '"') {
-    size_t s = jstring(P);
-    if (s == PJ_NONE)
-      return s;
-    size_t n = jnode(P, PJ_STRING);
-    if (n != PJ_NONE)
-      P->js->nodes[n].str = s;
-    return n;
-  }
-  static const struct {
-    const char *word;
-    plot_json_type t;
-    double v;
-  } words[] = { { "true", PJ_BOOL, 1 }, { "false", PJ_BOOL, 0 }, { "null", PJ_NULL, 0 } };
-  for (int i = 0; i < 3; i++) {
-    size_t l = strlen(words[i].word);
-    if ((size_t)(P->end - P->p) >= l && strncmp(P->p, words[i].word, l) == 0) {
-      P->p += l;
-      size_t n = jnode(P, words[i].t);
-      if (n != PJ_NONE)
-        P->js->nodes[n].num = words[i].v;
-      return n;
-    }
-  }
-  if (c == '-' || (c >= '0' && c <= '9')) {
-    /* validate the JSON number grammar, then strtod a bounded copy */
-    const char *q = P->p;
-    if (q < P->end && *q == '-')
-      q++;
-    if (q >= P->end || !(*q >= '0' && *q <= '9'))
-      return jfail(P, "bad number");
-    if (*q == '0' && q + 1 < P->end && q[1] >= '0' && q[1] <= '9')
-      return jfail(P, "bad number (leading zero)");
-    while (q < P->end && *q >= '0' && *q <= '9')
-      q++;
-    if (q < P->end && *q == '.') {
-      q++;
-      if (q >= P->end || !(*q >= '0' && *q <= '9'))
-        return jfail(P, "bad number");
-      while (q < P->end && *q >= '0' && *q <= '9')
-        q++;
-    }
-    if (q < P->end && (*q == 'e' || *q == 'E')) {
-      q++;
-      if (q < P->end && (*q == '+' || *q == '-'))
-        q++;
-      if (q >= P->end || !(*q >= '0' && *q <= '9'))
-        return jfail(P, "bad number");
-      while (q < P->end && *q >= '0' && *q <= '9')
-        q++;
-    }
-    size_t l = (size_t)(q - P->p);
-    if (l > 64)
-      return jfail(P, "number too long");
-    char buf[80];
-    memcpy(buf, P->p, l);
-    buf[l] = '\0';
-    double v = strtod(buf, NULL);
-    if (!isfinite(v))
-      return jfail(P, "number out of range");
-    P->p = q;
-    size_t n = jnode(P, PJ_NUMBER);
-    if (n != PJ_NONE)
-      P->js->nodes[n].num = v;
-    return n;
-  }
-  return jfail(P, "expected a value (NaN and Infinity are not JSON)");
-}
-
-void plot_json_free(plot_json *js)
-{
-  if (!js)
-    return;
-  free(js->nodes);
-  free(js->pool);
-  memset(js, 0, sizeof *js);
-}
-
-int plot_json_parse(const char *name, const char *text, size_t len, plot_json *js, size_t errlen,
-                    char *err)
-{
-  memset(js, 0, sizeof *js);
-  if (!text)
-    return set_err(errlen, err, "%s:1:1: empty", name);
-  jparser P = { name ? name : "(json)", text, text + len, text, js, errlen, err, 0 };
-  size_t root = jvalue(&P, 0);
-  if (root == PJ_NONE) {
-    plot_json_free(js);
-    return 1;
-  }
-  jws(&P);
-  if (P.p != P.end) {
-    jfail(&P, "trailing characters after the JSON value");
-    plot_json_free(js);
-    return 1;
-  }
-  return 0;
-}
-
-int plot_json_read(const char *path, plot_json *js, size_t errlen, char *err)
-{
-  size_t len = 0;
-  memset(js, 0, sizeof *js);
-  char *text = slurp(path, &len, errlen, err);
-  if (!text)
-    return 1;
-  int r = plot_json_parse(path, text, len, js, errlen, err);
-  free(text);
-  return r;
-}
-
-size_t plot_json_get(const plot_json *js, size_t obj, const char *key)
-{
-  if (obj == PJ_NONE || obj >= js->n || js->nodes[obj].type != PJ_OBJECT)
-    return PJ_NONE;
-  for (size_t c = js->nodes[obj].first; c != PJ_NONE; c = js->nodes[c].next)
-    if (js->nodes[c].key != PJ_NONE && strcmp(js->pool + js->nodes[c].key, key) == 0)
-      return c;
-  return PJ_NONE;
-}
-
-size_t plot_json_at(const plot_json *js, size_t arr, size_t k)
-{
-  if (arr == PJ_NONE || arr >= js->n ||
-      (js->nodes[arr].type != PJ_ARRAY && js->nodes[arr].type != PJ_OBJECT))
-    return PJ_NONE;
-  size_t c = js->nodes[arr].first;
-  for (size_t i = 0; c != PJ_NONE && i < k; i++)
-    c = js->nodes[c].next;
-  return c;
-}
-
-size_t plot_json_count(const plot_json *js, size_t node)
-{
-  if (node == PJ_NONE || node >= js->n)
-    return 0;
-  return js->nodes[node].count;
-}
-
-double plot_json_number(const plot_json *js, size_t node, double dflt)
-{
-  if (node == PJ_NONE || node >= js->n)
-    return dflt;
-  if (js->nodes[node].type == PJ_NUMBER || js->nodes[node].type == PJ_BOOL)
-    return js->nodes[node].num;
-  return dflt;
-}
-
-const char *plot_json_string(const plot_json *js, size_t node, const char *dflt)
-{
-  if (node == PJ_NONE || node >= js->n || js->nodes[node].type != PJ_STRING)
-    return dflt;
-  return js->pool + js->nodes[node].str;
-}
-
-/* ---- the run directory ------------------------------------------------------ */
-
 void plot_run_free(plot_run *run)
 {
   if (!run)
     return;
   for (size_t i = 0; i < run->ncases; i++) {
-    plot_csv_free(&run->cases[i].steps);
-    plot_csv_free(&run->cases[i].path);
+    io_csv_free(&run->cases[i].steps);
+    io_csv_free(&run->cases[i].path);
   }
   free(run->cases);
   memset(run, 0, sizeof *run);
@@ -663,77 +60,77 @@ int plot_run_load(const char *dir, int need, plot_run *run, size_t errlen, char 
   snprintf(run->dir, sizeof run->dir, "%s", dir);
   char path[4400];
   snprintf(path, sizeof path, "%s/summary.json", dir);
-  plot_json js;
-  if (plot_json_read(path, &js, errlen, err)) {
+  io_jdoc js;
+  if (io_jdoc_read(path, &js, errlen, err)) {
     if (stat(path, &st) != 0)
       set_err(errlen, err, "%s: missing (not a finished run directory? bristle run writes it last)",
               path);
     return 1;
   }
   size_t root = 0;
-  if (js.nodes[root].type != PJ_OBJECT) {
-    plot_json_free(&js);
+  if (js.nodes[root].type != IO_J_OBJECT) {
+    io_jdoc_free(&js);
     return set_err(errlen, err, "%s:1: expected a JSON object", path);
   }
-  snprintf(run->title, sizeof run->title, "%s", plot_json_string(&js, plot_json_get(&js, root, "title"), ""));
-  size_t units = plot_json_get(&js, root, "units");
+  snprintf(run->title, sizeof run->title, "%s", io_jdoc_string(&js, io_jdoc_get(&js, root, "title"), ""));
+  size_t units = io_jdoc_get(&js, root, "units");
   snprintf(run->unit_length, sizeof run->unit_length, "%s",
-           plot_json_string(&js, plot_json_get(&js, units, "length"), ""));
+           io_jdoc_string(&js, io_jdoc_get(&js, units, "length"), ""));
   snprintf(run->unit_force, sizeof run->unit_force, "%s",
-           plot_json_string(&js, plot_json_get(&js, units, "force"), ""));
+           io_jdoc_string(&js, io_jdoc_get(&js, units, "force"), ""));
   snprintf(run->unit_energy, sizeof run->unit_energy, "%s",
-           plot_json_string(&js, plot_json_get(&js, units, "energy"), ""));
-  size_t cases = plot_json_get(&js, root, "cases");
-  if (cases == PJ_NONE || js.nodes[cases].type != PJ_ARRAY) {
-    plot_json_free(&js);
+           io_jdoc_string(&js, io_jdoc_get(&js, units, "energy"), ""));
+  size_t cases = io_jdoc_get(&js, root, "cases");
+  if (cases == IO_J_NONE || js.nodes[cases].type != IO_J_ARRAY) {
+    io_jdoc_free(&js);
     return set_err(errlen, err, "%s: no \"cases\" array", path);
   }
-  size_t n = plot_json_count(&js, cases);
+  size_t n = io_jdoc_count(&js, cases);
   if (n == 0) {
-    plot_json_free(&js);
+    io_jdoc_free(&js);
     return set_err(errlen, err, "%s: \"cases\" is empty: nothing to plot", path);
   }
   if (n > 100000) {
-    plot_json_free(&js);
+    io_jdoc_free(&js);
     return set_err(errlen, err, "%s: %zu cases (at most 100000)", path, n);
   }
   run->cases = calloc(n, sizeof *run->cases);
   if (!run->cases) {
-    plot_json_free(&js);
+    io_jdoc_free(&js);
     return set_err(errlen, err, "out of memory");
   }
   size_t k = 0;
-  for (size_t c = js.nodes[cases].first; c != PJ_NONE; c = js.nodes[c].next, k++) {
+  for (size_t c = js.nodes[cases].first; c != IO_J_NONE; c = js.nodes[c].next, k++) {
     plot_case *pc = &run->cases[k];
     run->ncases = k + 1;
-    const char *name = plot_json_string(&js, plot_json_get(&js, c, "name"), NULL);
+    const char *name = io_jdoc_string(&js, io_jdoc_get(&js, c, "name"), NULL);
     if (!name || !safe_name(name) || strlen(name) >= sizeof pc->name) {
-      plot_json_free(&js);
+      io_jdoc_free(&js);
       plot_run_free(run);
       return set_err(errlen, err, "%s: case %zu: missing or unusable \"name\"", path, k + 1);
     }
     snprintf(pc->name, sizeof pc->name, "%s", name);
-    pc->mu_s = plot_json_number(&js, plot_json_get(&js, c, "mu_s"), NAN);
-    pc->mu_k = plot_json_number(&js, plot_json_get(&js, c, "mu_k"), NAN);
-    pc->lay_angle = plot_json_number(&js, plot_json_get(&js, c, "lay_angle"), NAN);
-    pc->lbar = plot_json_number(&js, plot_json_get(&js, c, "lbar"), NAN);
-    pc->p_max = plot_json_number(&js, plot_json_get(&js, c, "p_max"), NAN);
-    pc->hysteresis = plot_json_number(&js, plot_json_get(&js, c, "hysteresis"), NAN);
-    pc->work_load = plot_json_number(&js, plot_json_get(&js, c, "work_load"), NAN);
-    pc->work_friction = plot_json_number(&js, plot_json_get(&js, c, "work_friction"), NAN);
-    size_t scales = plot_json_get(&js, c, "scales");
-    pc->scale_length = plot_json_number(&js, plot_json_get(&js, scales, "length"), NAN);
-    pc->scale_force = plot_json_number(&js, plot_json_get(&js, scales, "force"), NAN);
-    pc->failed = plot_json_number(&js, plot_json_get(&js, c, "failed"), 0) != 0;
+    pc->mu_s = io_jdoc_number(&js, io_jdoc_get(&js, c, "mu_s"), NAN);
+    pc->mu_k = io_jdoc_number(&js, io_jdoc_get(&js, c, "mu_k"), NAN);
+    pc->lay_angle = io_jdoc_number(&js, io_jdoc_get(&js, c, "lay_angle"), NAN);
+    pc->lbar = io_jdoc_number(&js, io_jdoc_get(&js, c, "lbar"), NAN);
+    pc->p_max = io_jdoc_number(&js, io_jdoc_get(&js, c, "p_max"), NAN);
+    pc->hysteresis = io_jdoc_number(&js, io_jdoc_get(&js, c, "hysteresis"), NAN);
+    pc->work_load = io_jdoc_number(&js, io_jdoc_get(&js, c, "work_load"), NAN);
+    pc->work_friction = io_jdoc_number(&js, io_jdoc_get(&js, c, "work_friction"), NAN);
+    size_t scales = io_jdoc_get(&js, c, "scales");
+    pc->scale_length = io_jdoc_number(&js, io_jdoc_get(&js, scales, "length"), NAN);
+    pc->scale_force = io_jdoc_number(&js, io_jdoc_get(&js, scales, "force"), NAN);
+    pc->failed = io_jdoc_number(&js, io_jdoc_get(&js, c, "failed"), 0) != 0;
     snprintf(pc->message, sizeof pc->message, "%s",
-             plot_json_string(&js, plot_json_get(&js, c, "message"), ""));
+             io_jdoc_string(&js, io_jdoc_get(&js, c, "message"), ""));
   }
-  plot_json_free(&js);
+  io_jdoc_free(&js);
   for (size_t i = 0; i < run->ncases; i++) {
     plot_case *pc = &run->cases[i];
     if (need & PLOT_NEED_STEPS) {
       snprintf(path, sizeof path, "%s/%s/steps.csv", dir, pc->name);
-      if (plot_csv_read(path, &pc->steps, errlen, err)) {
+      if (io_csv_read(path, &pc->steps, errlen, err)) {
         plot_run_free(run);
         return 1;
       }
@@ -741,7 +138,7 @@ int plot_run_load(const char *dir, int need, plot_run *run, size_t errlen, char 
     }
     if (need & PLOT_NEED_PATH) {
       snprintf(path, sizeof path, "%s/%s/path.csv", dir, pc->name);
-      if (plot_csv_read(path, &pc->path, errlen, err)) {
+      if (io_csv_read(path, &pc->path, errlen, err)) {
         plot_run_free(run);
         return 1;
       }

@@ -40,10 +40,10 @@ bristle_figure *plot_validation_figure(const plot_run *run, const bristle_plot_o
       return NULL;
     }
     size_t n = c->steps.nrows, m = 0;
-    int pcol = plot_csv_col(&c->steps, "phase");
+    int pcol = io_csv_col(&c->steps, "phase");
     /* the loading branch only (start and up) */
     for (size_t k = 0; k < n; k++) {
-      const char *ph = pcol >= 0 ? plot_csv_cell(&c->steps, k, pcol) : "up";
+      const char *ph = pcol >= 0 ? io_csv_cell(&c->steps, k, pcol) : "up";
       if (strcmp(ph, "down") == 0)
         continue;
       col[0][m] = col[0][k];

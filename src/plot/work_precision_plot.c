@@ -86,11 +86,11 @@ bristle_figure *plot_work_precision_figure(const char *dir, const bristle_plot_o
              "bristle accuracy SCENE -o %s)", ppath, dir);
     return NULL;
   }
-  plot_csv acc, par;
-  if (plot_csv_read(apath, &acc, errlen, err))
+  io_csv acc, par;
+  if (io_csv_read(apath, &acc, errlen, err))
     return NULL;
-  if (plot_csv_read(ppath, &par, errlen, err)) {
-    plot_csv_free(&acc);
+  if (io_csv_read(ppath, &par, errlen, err)) {
+    io_csv_free(&acc);
     return NULL;
   }
   bristle_figure *fig = NULL;
@@ -98,11 +98,11 @@ bristle_figure *plot_work_precision_figure(const char *dir, const bristle_plot_o
   const char *need[] = { "integrator", "mode", "quantity", "error", "time_s", "status" };
   int col[6];
   for (int i = 0; i < 6; i++)
-    if ((col[i] = plot_csv_col(&acc, need[i])) < 0) {
+    if ((col[i] = io_csv_col(&acc, need[i])) < 0) {
       plot_err(errlen, err, "%s:%zu: no column '%s' in the header", acc.name, acc.line[0], need[i]);
       goto done;
     }
-  int pq = plot_csv_col(&par, "quantity");
+  int pq = io_csv_col(&par, "quantity");
   if (pq < 0) {
     plot_err(errlen, err, "%s:%zu: no column 'quantity' in the header", par.name, par.line[0]);
     goto done;
@@ -121,9 +121,9 @@ bristle_figure *plot_work_precision_figure(const char *dir, const bristle_plot_o
   /* error is empty on the rows that failed: convert only the ok rows */
   for (size_t k = 0; k < n; k++) {
     err_col[k] = time_col[k] = NAN;
-    if (strcmp(plot_csv_cell(&acc, k, col[5]), "ok") != 0)
+    if (strcmp(io_csv_cell(&acc, k, col[5]), "ok") != 0)
       continue;
-    const char *cells[2] = { plot_csv_cell(&acc, k, col[3]), plot_csv_cell(&acc, k, col[4]) };
+    const char *cells[2] = { io_csv_cell(&acc, k, col[3]), io_csv_cell(&acc, k, col[4]) };
     double *dst[2] = { &err_col[k], &time_col[k] };
     for (int c = 0; c < 2; c++) {
       char *end;
@@ -136,8 +136,8 @@ bristle_figure *plot_work_precision_figure(const char *dir, const bristle_plot_o
       *dst[c] = v;
     }
   }
-  if (plot_csv_numbers(&par, "error", perr, errlen, err) ||
-      plot_csv_numbers(&par, "time_s", ptime, errlen, err))
+  if (io_csv_numbers(&par, "error", perr, errlen, err) ||
+      io_csv_numbers(&par, "time_s", ptime, errlen, err))
     goto done;
 
   /* quantities and groups, in first-seen order */
@@ -146,13 +146,13 @@ bristle_figure *plot_work_precision_figure(const char *dir, const bristle_plot_o
   const char *gi[WP_MAX_GROUPS], *gm[WP_MAX_GROUPS];
   size_t ng = 0;
   for (size_t k = 0; k < n; k++) {
-    const char *q = plot_csv_cell(&acc, k, col[2]);
+    const char *q = io_csv_cell(&acc, k, col[2]);
     size_t j = 0;
     while (j < nq && strcmp(quantities[j], q) != 0)
       j++;
     if (j == nq && nq < WP_MAX_QUANTITIES)
       quantities[nq++] = q;
-    const char *in = plot_csv_cell(&acc, k, col[0]), *md = plot_csv_cell(&acc, k, col[1]);
+    const char *in = io_csv_cell(&acc, k, col[0]), *md = io_csv_cell(&acc, k, col[1]);
     for (j = 0; j < ng && (strcmp(gi[j], in) != 0 || strcmp(gm[j], md) != 0); j++)
       ;
     if (j == ng && ng < WP_MAX_GROUPS) {
@@ -200,7 +200,7 @@ bristle_figure *plot_work_precision_figure(const char *dir, const bristle_plot_o
     /* the Pareto front of this quantity */
     size_t m = 0; /* drawn first: the rings sit behind the settings' markers */
     for (size_t k = 0; k < np; k++) {
-      if (strcmp(plot_csv_cell(&par, k, pq), q) != 0 || !(perr[k] > 0) || !(ptime[k] > 0))
+      if (strcmp(io_csv_cell(&par, k, pq), q) != 0 || !(perr[k] > 0) || !(ptime[k] > 0))
         continue;
       xs[m] = ptime[k];
       ys[m] = perr[k];
@@ -223,9 +223,9 @@ bristle_figure *plot_work_precision_figure(const char *dir, const bristle_plot_o
     for (size_t g = 0; g < ng && status == BRISTLE_OK; g++) {
       size_t m = 0;
       for (size_t k = 0; k < n; k++) {
-        if (strcmp(plot_csv_cell(&acc, k, col[2]), q) != 0 ||
-            strcmp(plot_csv_cell(&acc, k, col[0]), gi[g]) != 0 ||
-            strcmp(plot_csv_cell(&acc, k, col[1]), gm[g]) != 0)
+        if (strcmp(io_csv_cell(&acc, k, col[2]), q) != 0 ||
+            strcmp(io_csv_cell(&acc, k, col[0]), gi[g]) != 0 ||
+            strcmp(io_csv_cell(&acc, k, col[1]), gm[g]) != 0)
           continue;
         if (!isfinite(err_col[k])) {
           skipped++;
@@ -282,7 +282,7 @@ done:
   free(ptime);
   free(xs);
   free(ys);
-  plot_csv_free(&acc);
-  plot_csv_free(&par);
+  io_csv_free(&acc);
+  io_csv_free(&par);
   return fig;
 }

@@ -1,6 +1,6 @@
 /*
- * fuzz_csv.c — libFuzzer harness for the CSV reader `bristle plot` uses
- * (src/plot/run_reader.h: plot_csv_parse and its accessors).
+ * fuzz_csv.c — libFuzzer harness for the CSV reader `bristle plot` and `bristle merge` use
+ * (src/io/read.h: io_csv_parse and its accessors).
  *
  * Any input must give either a table or a message naming the file: never a crash, a
  * leak, undefined behaviour or a hang. For a table that parses, every column is looked
@@ -14,7 +14,7 @@
  * A crash it finds goes into tests/fuzz/regressions/csv/; ctest replays them all
  * (test_fuzz_regressions).
  */
-#include "plot/run_reader.h"
+#include "io/read.h"
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,23 +30,23 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   if (!text)
     return 0;
   memcpy(text, data, size);
-  plot_csv csv;
+  io_csv csv;
   char err[512];
-  if (plot_csv_parse("fuzz.csv", text, size, &csv, sizeof err, err) == 0) {
+  if (io_csv_parse("fuzz.csv", text, size, &csv, sizeof err, err) == 0) {
     double *col = malloc((csv.nrows ? csv.nrows : 1) * sizeof *col);
     for (size_t c = 0; c < csv.ncols && col; c++) {
       const char *name = csv.pool + csv.cell[c];
-      int k = plot_csv_col(&csv, name);
+      int k = io_csv_col(&csv, name);
       if (k < 0 || (size_t)k > c)
         abort(); /* a header name must be found, at its first occurrence */
-      (void)plot_csv_numbers(&csv, name, col, sizeof err, err);
+      (void)io_csv_numbers(&csv, name, col, sizeof err, err);
       for (size_t r = 0; r < csv.nrows; r++)
-        (void)strlen(plot_csv_cell(&csv, r, (int)c));
+        (void)strlen(io_csv_cell(&csv, r, (int)c));
     }
-    (void)plot_csv_col(&csv, "no such column");
-    (void)plot_csv_numbers(&csv, "no such column", col, sizeof err, err);
+    (void)io_csv_col(&csv, "no such column");
+    (void)io_csv_numbers(&csv, "no such column", col, sizeof err, err);
     free(col);
-    plot_csv_free(&csv);
+    io_csv_free(&csv);
   } else if (strncmp(err, "fuzz.csv", 8) != 0) {
     abort(); /* every refusal names the file */
   }
