@@ -159,6 +159,9 @@ int rod_integrator_init(rod_integrator *ig, const gsl_odeiv2_step_type *type, si
   ig->driver = NULL;
   ig->step = NULL;
   ig->yerr = NULL;
+  ig->fused = steps > 0 && type == gsl_odeiv2_step_rk8pd;
+  if (ig->fused)
+    return GSL_SUCCESS;
   if (steps > 0) {
     /* The driver's fixed-step mode fails when the error estimate exceeds its control
      * tolerance; the step count is the accuracy setting here, so step directly. */
@@ -186,7 +189,9 @@ int rod_integrate(rod_integrator *ig, double y[])
 {
   double t = 0.0;
   int status = GSL_SUCCESS;
-  if (ig->steps > 0) {
+  if (ig->fused) {
+    status = rod_rk8pd_fixed(ig->sys.params, ig->steps, y);
+  } else if (ig->steps > 0) {
     double h = 1.0 / ig->steps;
     for (int k = 0; k < ig->steps && status == GSL_SUCCESS; k++, t = k * h)
       status = gsl_odeiv2_step_apply(ig->step, t, h, y, ig->yerr, NULL, NULL, &ig->sys);
