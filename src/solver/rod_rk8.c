@@ -169,26 +169,47 @@ static inline __attribute__((always_inline)) void steps_fixed(const seg_soa *p, 
 #undef STAGE
 #undef K
 
+/* A tangent column that starts at zero with no forcing (d ell = 0, d n = 0) stays
+ * exactly zero: on the tip segment the columns of F_N and f | xi are such. Those are
+ * skipped, and the live ones packed (col[] maps packed -> column of y). */
+static int live_columns(const rod_segment *seg, const double *y, int col[ROD_MAXCOLS + 1])
+{
+  int nc = 0;
+  col[nc++] = 0;
+  for (int j = 0; j < seg->ncols; j++) {
+    int live = seg->dell[j] != 0;
+    for (int q = 0; q < 3; q++)
+      live |= seg->dn[j][q] != 0;
+    for (int i = 0; i < ROD_NSTATE; i++)
+      live |= y[ROD_NSTATE * (j + 1) + i] != 0;
+    if (live)
+      col[nc++] = j + 1;
+  }
+  return nc;
+}
+
 /* y (column-major, 9 per column: r, d3, m) <-> component-major x = (d3, m), r. */
-static void gather(const double *y, int nc, int ncp, double *x, double *r)
+static void gather(const double *y, const int *col, int nc, int ncp, double *x, double *r)
 {
   memset(x, 0, sizeof(double) * 6 * ncp);
   memset(r, 0, sizeof(double) * 3 * ncp);
   for (int c = 0; c < nc; c++)
     for (int q = 0; q < 3; q++) {
-      r[q * ncp + c] = y[ROD_NSTATE * c + q];
-      x[q * ncp + c] = y[ROD_NSTATE * c + 3 + q];
-      x[(3 + q) * ncp + c] = y[ROD_NSTATE * c + 6 + q];
+      const double *yc = y + ROD_NSTATE * col[c];
+      r[q * ncp + c] = yc[q];
+      x[q * ncp + c] = yc[3 + q];
+      x[(3 + q) * ncp + c] = yc[6 + q];
     }
 }
 
-static void scatter(const double *x, const double *r, int nc, int ncp, double *y)
+static void scatter(const double *x, const double *r, const int *col, int nc, int ncp, double *y)
 {
   for (int c = 0; c < nc; c++)
     for (int q = 0; q < 3; q++) {
-      y[ROD_NSTATE * c + q] = r[q * ncp + c];
-      y[ROD_NSTATE * c + 3 + q] = x[q * ncp + c];
-      y[ROD_NSTATE * c + 6 + q] = x[(3 + q) * ncp + c];
+      double *yc = y + ROD_NSTATE * col[c];
+      yc[q] = r[q * ncp + c];
+      yc[3 + q] = x[q * ncp + c];
+      yc[6 + q] = x[(3 + q) * ncp + c];
     }
 }
 
@@ -196,26 +217,27 @@ int rod_rk8pd_fixed(const rod_segment *seg, int steps, double y[])
 {
   if (steps < 1 || seg->ncols < 0 || seg->ncols > ROD_MAXCOLS)
     return GSL_EINVAL;
-  int nc = 1 + seg->ncols;
-  /* the shooting carries 0, 2 or 5 columns: those get fixed-length loops */
+  int col[ROD_MAXCOLS + 1];
+  int nc = live_columns(seg, y, col);
+  /* 1, 3 and 6 columns are the shooting's cases: fixed-length loops for 1, <= 4, 6 */
   int ncp = nc == 1 ? 1 : nc <= 4 ? 4 : ROD_MAXCOLS + 1;
   seg_soa p;
   memset(&p, 0, sizeof p);
   p.ell = seg->ell;
   memcpy(p.n, seg->n, sizeof p.n);
   for (int c = 1; c < nc; c++) {
-    p.de[c] = seg->dell[c - 1];
+    p.de[c] = seg->dell[col[c] - 1];
     for (int q = 0; q < 3; q++)
-      p.dn[q][c] = seg->dn[c - 1][q];
+      p.dn[q][c] = seg->dn[col[c] - 1][q];
   }
   double x[6 * (ROD_MAXCOLS + 1)], r[3 * (ROD_MAXCOLS + 1)];
-  gather(y, nc, ncp, x, r);
+  gather(y, col, nc, ncp, x, r);
   if (ncp == 1)
     steps_fixed(&p, 1, steps, x, r);
   else if (ncp == 4)
     steps_fixed(&p, 4, steps, x, r);
   else
     steps_fixed(&p, ROD_MAXCOLS + 1, steps, x, r);
-  scatter(x, r, nc, ncp, y);
+  scatter(x, r, col, nc, ncp, y);
   return GSL_SUCCESS;
 }
