@@ -99,7 +99,7 @@ static int contact_force(const bristle_solver *w, const double *u, const double 
 
 /* Integrate tip -> s1 -> root. y holds 9 + 9*ncols values. On return trace (if not
  * NULL) holds the state at s1 (with its tangent columns) and the contact force. */
-static int shoot(bristle_solver *w, const double *u, int ncols, double *y, shoot_trace *trace)
+static int shoot_rod(bristle_solver *w, const double *u, int ncols, double *y, shoot_trace *trace)
 {
   int contact = w->nunknowns == 5;
   size_t dim = ROD_NSTATE * (size_t)(1 + ncols);
@@ -144,6 +144,47 @@ static int shoot(bristle_solver *w, const double *u, int ncols, double *y, shoot
     memcpy(seg->dn[j], dFc[j], sizeof dFc[j]);
   }
   return rod_integrate(ig, y);
+}
+
+static void memo_store(bristle_solver *w, const double *u, const double *y,
+                       const shoot_trace *trace)
+{
+  shot_memo *m = &w->memo[w->memo_next];
+  w->memo_next ^= 1;
+  m->valid = 1;
+  memcpy(m->u, u, sizeof(double) * w->nunknowns);
+  memcpy(m->y, y, sizeof m->y);
+  memcpy(m->y_contact, trace->y_contact, sizeof m->y_contact);
+  memcpy(m->Fc, trace->Fc, sizeof m->Fc);
+  m->xi = trace->xi;
+}
+
+static int memo_find(const bristle_solver *w, const double *u, double *y, shoot_trace *trace)
+{
+  for (int k = 0; k < 2; k++) {
+    const shot_memo *m = &w->memo[k];
+    if (!m->valid || memcmp(m->u, u, sizeof(double) * w->nunknowns) != 0)
+      continue;
+    memcpy(y, m->y, sizeof m->y);
+    memcpy(trace->y_contact, m->y_contact, sizeof m->y_contact);
+    memcpy(trace->Fc, m->Fc, sizeof m->Fc);
+    trace->xi = m->xi;
+    return 1;
+  }
+  return 0;
+}
+
+/* shoot_rod, remembering the base state of the last two shots: the state at the
+ * converged unknowns (fill_state) was usually shot by the last accepted Newton step.
+ * The base state does not depend on the tangent columns riding along (bit for bit). */
+static int shoot(bristle_solver *w, const double *u, int ncols, double *y, shoot_trace *trace)
+{
+  if (ncols == 0 && trace && memo_find(w, u, y, trace))
+    return GSL_SUCCESS;
+  int status = shoot_rod(w, u, ncols, y, trace);
+  if (status == GSL_SUCCESS && trace)
+    memo_store(w, u, y, trace);
+  return status;
 }
 
 /* Residuals from the end state; needs the contact state saved in trace. */
@@ -308,6 +349,7 @@ static void configure(bristle_solver *w, double load, const bristle_contact_spec
   scale_steps(w, load);
   w->load = load;
   w->spec = *spec;
+  w->memo[0].valid = w->memo[1].valid = 0; /* a new problem: the shots remembered are stale */
   if (w->edge.type == BRISTLE_EDGE_NONE)
     w->spec.mode = BRISTLE_CONTACT_NONE;
   w->nunknowns = w->spec.mode == BRISTLE_CONTACT_NONE ? 2 : 5;

@@ -213,7 +213,16 @@ static void scatter(const double *x, const double *r, const int *col, int nc, in
     }
 }
 
-int rod_rk8pd_fixed(const rod_segment *seg, int steps, double y[])
+/* With 5 tangent columns the stage sums are 36 long: 4-wide AVX halves their cost.
+ * Chosen at load time where the CPU has it (an ifunc); lanes round like scalar code and
+ * AVX2 without FMA does no contraction, so the bits do not change. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define ROD_RK8_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define ROD_RK8_CLONES
+#endif
+
+ROD_RK8_CLONES int rod_rk8pd_fixed(const rod_segment *seg, int steps, double y[])
 {
   if (steps < 1 || seg->ncols < 0 || seg->ncols > ROD_MAXCOLS)
     return GSL_EINVAL;

@@ -16,6 +16,15 @@ typedef struct {
   double xi;                                        /* contact edge coordinate */
 } shoot_trace;
 
+/* The base state of one recent shot (no tangent columns), keyed by its unknowns. */
+typedef struct {
+  int valid;
+  double u[5];
+  double y[ROD_NSTATE];         /* at the root */
+  double y_contact[ROD_NSTATE]; /* at s1 */
+  double Fc[3], xi;
+} shot_memo;
+
 struct bristle_solver {
   bristle_edge edge;
   bristle_solver_params params;
@@ -32,6 +41,8 @@ struct bristle_solver {
   rod_integrator ig_tangent[2];  /* with 2 / 5 tangent columns */
   gsl_multiroot_fdfsolver *newton[2];
   shoot_trace trace;
+  shot_memo memo[2]; /* the last two shots of the problem being solved */
+  int memo_next;
 
   /* independent forward integration (check.c) */
   rod_forward fwd;
