@@ -25,7 +25,7 @@ QUICK=0
 for a in "$@"; do
   case "$a" in
     --quick) QUICK=1 ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "bench/growth.sh: unknown argument '$a' (try --help)" >&2; exit 2 ;;
   esac
 done
