@@ -56,7 +56,10 @@ target_link_libraries(bristle_lib PUBLIC PkgConfig::GSL PkgConfig::INIH m)
 file(GLOB BRISTLE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
 add_executable(bristle ${BRISTLE_CLI_SOURCES})
 target_include_directories(bristle PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(bristle PRIVATE bristle_lib)
+# run --jobs solves cases on threads (src/cli/run_pool.c)
+set(THREADS_PREFER_PTHREAD_FLAG ON)
+find_package(Threads REQUIRED)
+target_link_libraries(bristle PRIVATE bristle_lib Threads::Threads)
 
 # tools/validation_tables: prints the Fig. 6 / Fig. 8 tables of docs/validation.md
 # (./build/validation_tables). Not a test.

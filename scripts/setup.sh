@@ -10,6 +10,7 @@ packages=(
                                 # 3D frames (OSMesa / EGL; libgl-dev only for GL headers,
                                 # never linked)
   libcairo2-dev fonts-dejavu-core   # plots and frame overlays
+  parallel                      # GNU parallel: the docs/scaling.md example tests/cli_scale.sh runs
 )
 # Optional, not installed here: ffmpeg (MP4/GIF from the frames; runs without it).
 

@@ -4,8 +4,9 @@
 #  * every line of the log is one JSON object with "event" and "time" (python3 when
 #    available, else a grep fallback);
 #  * the sequence is right: run_start first, run_end last; per case case_start, then its
-#    increment / slip events, then case_end, then its frame events; cases in order;
-#    time never decreases; the last increment event of a finished case is its last one;
+#    increment / slip events, then case_end, then its frame events; with --jobs 1 cases in
+#    order, one at a time (with more jobs their events interleave); time never decreases;
+#    the last increment event of a finished case is its last one;
 #  * a failing case gives an error event, case_end "failed" and run_end exit 3;
 #  * --log-json - writes the events to stderr;
 #  * the progress bar: drawn when stderr is a terminal (script -qc, util-linux), never
@@ -45,13 +46,15 @@ if [[ -z ${BRISTLE_TEST_NO_PYTHON:-} ]] && command -v python3 >/dev/null 2>&1; t
   PY=$(python3 -c 'import json, sys; print(sys.executable)' 2>/dev/null) || PY=
 fi
 
-# check_log FILE EXIT [frames]: every line JSON, the sequence right, run_end's exit = EXIT
+# check_log FILE EXIT [frames] [serial]: every line JSON, the sequence right, run_end's
+# exit = EXIT; serial: the run had --jobs 1, so cases follow one another strictly
 check_log() {
-  local f=$1 want=$2 frames=${3:-}
+  local f=$1 want=$2 frames=${3:-} serial=${4:-}
   if [[ -n $PY ]]; then
-    if "$PY" - "$f" "$want" "$frames" <<'PYEOF'
+    if "$PY" - "$f" "$want" "$frames" "$serial" <<'PYEOF'
 import json, sys
 path, want, frames = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "frames"
+serial = sys.argv[4] == "serial"  # --jobs 1: cases strictly one after another
 lines = open(path, encoding="utf-8").read().split("\n")
 assert lines[-1] == "", "the log does not end with a newline"
 ev = []
@@ -71,31 +74,37 @@ assert ev[-1]["event"] == "run_end", "last event is %s" % ev[-1]["event"]
 assert ev[-1]["exit"] == want, "run_end exit %s, expected %d" % (ev[-1]["exit"], want)
 ncases = ev[0]["cases"]
 t = 0
-cur, ended, last_inc, nframes = 0, 0, 0, 0
+running, ended, last_inc, incs, nframes = set(), set(), {}, {}, 0
 for o in ev:
     assert o["time"] >= t, "time goes back at %r" % o
     t = o["time"]
     e = o["event"]
+    c = o.get("case")
     if e == "case_start":
-        assert o["case"] == ended + 1 and cur == ended, "case_start %d out of order" % o["case"]
-        cur, last_inc, incs = o["case"], 0, o["increments"]
+        assert c not in running and c not in ended, "case_start %d twice" % c
+        if serial:
+            assert not running and c == len(ended) + 1, "case_start %d out of order" % c
+        running.add(c)
+        last_inc[c], incs[c] = 0, o["increments"]
     elif e in ("increment", "slip"):
-        assert o["case"] == cur and cur != ended, "%s outside its case" % e
+        assert c in running, "%s outside its case" % e
         if e == "increment":
-            assert o["increment"] >= last_inc, "increments go back"
-            last_inc = o["increment"]
+            assert o["increment"] >= last_inc[c], "increments go back"
+            last_inc[c] = o["increment"]
     elif e == "case_end":
-        assert o["case"] == cur and cur == ended + 1, "case_end out of order"
+        assert c in running, "case_end of case %s, which is not running" % c
         assert o["status"] in ("ok", "failed", "interrupted")
         if o["status"] == "ok":
-            assert last_inc == o["increments"] == incs == o["steps"], "a finished case's last increment event is %d of %d" % (last_inc, o["increments"])
-        ended = cur
+            assert last_inc[c] == o["increments"] == incs[c] == o["steps"], "a finished case's last increment event is %d of %d" % (last_inc[c], o["increments"])
+        running.discard(c)
+        ended.add(c)
     elif e == "frame":
-        assert o["case"] == ended == cur, "frame before its case ended"
+        assert c in ended, "frame before its case ended"
         assert 1 <= o["frame"] <= o["frames"]
         nframes += 1
     elif e == "error":
         assert isinstance(o["message"], str) and o["message"]
+ended = len(ended)
 assert ended == ev[-1]["cases"], "%d cases ended, run_end says %d" % (ended, ev[-1]["cases"])
 if want == 0:
     assert ended == ncases, "%d of %d cases" % (ended, ncases)
@@ -114,6 +123,9 @@ PYEOF
 run_bristle fig9 run "$SRC/scenes/paper/fig9.scene" -o fig9 --log-json fig9.jsonl --quiet
 expect_rc fig9 0
 check_log fig9.jsonl 0
+run_bristle fig9s run "$SRC/scenes/paper/fig9.scene" -o fig9s --log-json fig9s.jsonl --quiet --jobs 1
+expect_rc fig9s 0
+check_log fig9s.jsonl 0 "" serial
 if [[ ! -s fig9.err ]]; then pass; else fail "--quiet with a log file wrote to stderr"; fi
 if [[ $(grep -c '"event":"case_start"' fig9.jsonl) == 8 ]]; then pass; else fail "fig9: not 8 case_start events"; fi
 if grep -q '"event":"slip"' fig9.jsonl; then pass; else fail "fig9: no slip events"; fi

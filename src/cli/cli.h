@@ -18,6 +18,7 @@ int cmd_scene(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_accuracy(int argc, char **argv);
 int cmd_debug(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
 
 /* The debug bundle of load increment `step` of case c (cmd_debug.c): DIR/iterates.csv,
  * DIR/residuals.png/.svg, DIR/frames/ (frames != 0 and a renderer). EXIT_OK (msg: the
@@ -31,6 +32,10 @@ bristle_scene *cli_load_scene(const char *path, int *exit_code);
 bristle_scene *cli_load_scene_reporting(const char *path, int *exit_code,
                                         void (*on_error)(void *ctx, const char *message),
                                         void *ctx);
+
+/* A digest of a file's bytes, "fnv1a64:<16 hex digits>" ("" when it cannot be read):
+ * the shards of one sweep must come from the same scene text (bristle merge). */
+void cli_file_digest(const char *path, char *out, size_t outlen);
 
 /* Map a library status to the exit code. */
 int cli_exit_code(int status);

@@ -55,3 +55,22 @@ void cli_dimensionalise(const bristle_equilibrium *eq, const bristle_edge *edge,
   for (int i = 0; i < 3; i++)
     d->tip[i] = eq->tip[i] * sc->length;
 }
+
+void cli_file_digest(const char *path, char *out, size_t outlen)
+{
+  FILE *fp = fopen(path, "rb");
+  if (outlen)
+    out[0] = '\0';
+  if (!fp)
+    return;
+  unsigned long long h = 1469598103934665603ULL; /* FNV-1a, 64 bits */
+  unsigned char buf[8192];
+  size_t got;
+  while ((got = fread(buf, 1, sizeof buf, fp)) > 0)
+    for (size_t i = 0; i < got; i++)
+      h = (h ^ buf[i]) * 1099511628211ULL;
+  int bad = ferror(fp);
+  fclose(fp);
+  if (!bad)
+    snprintf(out, outlen, "fnv1a64:%016llx", h);
+}

@@ -16,13 +16,19 @@ static void usage(FILE *fp)
         "Brush-seal bristle bending over the back-plate edge, with Coulomb friction.\n"
         "\n"
         "commands:\n"
-        "  run SCENE [-o DIR] [--force] [--quiet] [--log-json FILE|-]\n"
+        "  run SCENE [-o DIR] [--force] [--quiet] [--log-json FILE|-] [--jobs N]\n"
+        "            [--shard K/N]\n"
         "                                 solve every case of the scene over its load path;\n"
         "                                 writes DIR/summary.json (hysteresis, energy, slips)\n"
         "                                 and DIR/<case>/steps.csv, path.csv (DIR: ./out),\n"
         "                                 via DIR.tmp-XXXXXX renamed into place; an existing\n"
         "                                 DIR only with --force; a progress bar on a terminal;\n"
-        "                                 --log-json: one JSON event per line (docs/logging.md)\n"
+        "                                 --log-json: one JSON event per line (docs/logging.md);\n"
+        "                                 --jobs: cases solved at once (default: one per core;\n"
+        "                                 the files are those of --jobs 1); --shard K/N: only\n"
+        "                                 the K-th of N interleaved parts (docs/scaling.md)\n"
+        "  merge DIR... -o OUT [--force]  join the run directories of the shards of one sweep\n"
+        "                                 into one, as if run at once (docs/scaling.md)\n"
         "  solve SCENE --load P [--stick XI]\n"
         "                                 one equilibrium at tip load P (scene units),\n"
         "                                 frictionless, or with the contact held at edge\n"
@@ -88,6 +94,8 @@ int main(int argc, char **argv)
     return cmd_accuracy(argc - 1, argv + 1);
   if (strcmp(cmd, "debug") == 0)
     return cmd_debug(argc - 1, argv + 1);
+  if (strcmp(cmd, "merge") == 0)
+    return cmd_merge(argc - 1, argv + 1);
   fprintf(stderr, "bristle: unknown command '%s' (try: bristle --help)\n", cmd);
   return EXIT_BADINPUT;
 }

@@ -5,7 +5,7 @@
  *            null and remembers, so the caller can fail instead of lying);
  *   io_file: files written to "path.tmp" and renamed into place on success, so no
  *            reader ever sees a half-written file;
- *   io_mkdir_p: create a directory and its parents;
+ *   io_mkdir_p: create a directory and its parents; io_copy_tree: cp -r (hard links);
  *   io_outdir: a whole output directory written as OUT.tmp-XXXXXX beside OUT and
  *              renamed into place when complete (outdir.c).
  */
@@ -34,6 +34,7 @@ void io_json_int(io_json *j, const char *key, long v);
 void io_json_fixed(io_json *j, const char *key, double v, int decimals);
 void io_json_bool(io_json *j, const char *key, int v);
 void io_json_string(io_json *j, const char *key, const char *s);
+void io_json_null(io_json *j, const char *key);
 void io_json_finish(io_json *j); /* newline at the end */
 
 typedef struct {
@@ -51,6 +52,12 @@ void io_file_abort(io_file *f);
 
 /* mkdir -p. Returns 0 or errno. */
 int io_mkdir_p(const char *path);
+
+/* cp -r of a directory tree into dst (created; its parent must exist). Files are hard
+ * links where the file system allows (run outputs are never modified in place, only
+ * replaced), else copies; symbolic links are refused. Returns 0 or the first errno, with
+ * msg naming the file. */
+int io_copy_tree(const char *src, const char *dst, char *msg, size_t msglen);
 
 /* rm -rf: remove a file or a directory tree (symbolic links are removed, never followed).
  * Returns 0 (also when path does not exist) or the first errno. */

@@ -113,4 +113,10 @@ void io_json_string(io_json *j, const char *key, const char *s)
   write_escaped(j->fp, s ? s : "");
 }
 
+void io_json_null(io_json *j, const char *key)
+{
+  lead(j, key);
+  fputs("null", j->fp);
+}
+
 void io_json_finish(io_json *j) { fputc('\n', j->fp); }

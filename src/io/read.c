@@ -624,3 +624,28 @@ const char *io_jdoc_string(const io_jdoc *js, size_t node, const char *dflt)
   return js->pool + js->nodes[node].str;
 }
 
+void io_jdoc_write(const io_jdoc *js, size_t node, const char *key, io_json *j)
+{
+  const io_jdoc_node *nd = &js->nodes[node];
+  switch (nd->type) {
+  case IO_J_NULL: io_json_null(j, key); break;
+  case IO_J_BOOL: io_json_bool(j, key, nd->num != 0); break;
+  case IO_J_NUMBER: io_json_number(j, key, nd->num); break;
+  case IO_J_STRING: io_json_string(j, key, js->pool + nd->str); break;
+  case IO_J_ARRAY:
+  case IO_J_OBJECT: {
+    int obj = nd->type == IO_J_OBJECT;
+    if (obj)
+      io_json_begin_object(j, key);
+    else
+      io_json_begin_array(j, key);
+    for (size_t c = nd->first; c != IO_J_NONE; c = js->nodes[c].next)
+      io_jdoc_write(js, c, obj ? js->pool + js->nodes[c].key : NULL, j);
+    if (obj)
+      io_json_end_object(j);
+    else
+      io_json_end_array(j);
+    break;
+  }
+  }
+}

@@ -14,6 +14,7 @@
 #ifndef BRISTLE_IO_READ_H
 #define BRISTLE_IO_READ_H
 #include <stddef.h>
+#include "io/io.h"
 
 #define IO_READ_MAX_FILE ((size_t)256 << 20)
 #define IO_CSV_MAX_LINE ((size_t)1 << 16)
@@ -75,5 +76,9 @@ size_t io_jdoc_count(const io_jdoc *js, size_t node);
 double io_jdoc_number(const io_jdoc *js, size_t node, double dflt);
 /* string value, else dflt */
 const char *io_jdoc_string(const io_jdoc *js, size_t node, const char *dflt);
+
+/* Write node (and everything under it) with the streaming writer, as member `key` (NULL
+ * inside arrays): a document read back and written again is the text io_json wrote. */
+void io_jdoc_write(const io_jdoc *js, size_t node, const char *key, io_json *j);
 
 #endif

@@ -1,0 +1,178 @@
+#!/usr/bin/env bash
+# cli_scale.sh — parallel cases, shards and merge (docs/scaling.md):
+#
+#  * `run --jobs 1|2|3` write the same files: every steps.csv / path.csv and summary.json
+#    equal, the measured times aside;
+#  * `run --shard K/N` for every K, then `merge` (shards given in any order), equal a
+#    whole run; shards may be empty (N > cases);
+#  * merge refuses, exit 2 and nothing written: a missing shard, a shard twice,
+#    shards of different scenes or of different N, a directory that is not a run,
+#    an existing OUT without --force; bad --jobs / --shard values are exit 2;
+#  * the two worked examples of docs/scaling.md, run as written: GNU parallel over 4
+#    local processes, and the Slurm array script once per task with SLURM_* set.
+#
+#   bash tests/cli_scale.sh BRISTLE_BINARY SOURCE_DIR        (ctest runs it so)
+set -euo pipefail
+
+BIN=${1:?usage: cli_scale.sh BRISTLE_BINARY SOURCE_DIR}
+SRC=${2:?usage: cli_scale.sh BRISTLE_BINARY SOURCE_DIR}
+BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
+SRC="$(cd "$SRC" && pwd)"
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+cd "$TMP"
+
+checks=0
+failures=0
+pass() { checks=$((checks + 1)); }
+fail() {
+  checks=$((checks + 1))
+  failures=$((failures + 1))
+  echo "FAIL: $*" >&2
+}
+run_bristle() { # run_bristle NAME ARGS...: NAME.out / NAME.err, RC
+  local name=$1
+  shift
+  LAST="bristle $*"
+  RC=0
+  "$BIN" "$@" >"$name.out" 2>"$name.err" || RC=$?
+}
+expect_rc() {
+  if [[ $RC == "$2" ]]; then pass; else fail "'$LAST': exit code $RC, expected $2"; sed 's/^/    stderr: /' "$1.err" >&2; fi
+}
+
+# same_run A B: the same cases with the same numbers; time_s (the last column of
+# steps.csv, a member of each case in summary.json) and merged_from aside
+same_run() {
+  local a=$1 b=$2 what=$3 bad=0
+  [[ -f $a/summary.json && -f $b/summary.json ]] || { fail "$what: no summary.json"; return; }
+  if ! diff <(grep -v '"time_s"' "$a/summary.json") \
+            <(sed '/"merged_from": \[/,/\]/d' "$b/summary.json" | grep -v '"time_s"' |
+              sed -e '$!N;s/\],\n}$/]\n}/;P;D') >same_run.diff; then
+    fail "$what: summary.json differs (see below)"
+    head -20 same_run.diff >&2
+    return
+  fi
+  while IFS= read -r -d '' f; do
+    local rel=${f#"$a"/} g
+    g="$b/$rel"
+    if [[ ! -f $g ]]; then bad=1; fail "$what: $rel missing"; continue; fi
+    case $rel in
+      */steps.csv) cmp -s <(cut -d, -f1-25 "$f") <(cut -d, -f1-25 "$g") || { bad=1; fail "$what: $rel differs"; } ;;
+      *) cmp -s "$f" "$g" || { bad=1; fail "$what: $rel differs"; } ;;
+    esac
+  done < <(find "$a" -name '*.csv' -print0)
+  ((bad)) || pass
+}
+
+SWEEP="$SRC/scenes/paper/fig9.scene" # 8 cases, slips in two of them
+
+# ---- --jobs: the files of a serial run --------------------------------------------------------
+for j in 1 2 3; do
+  run_bristle j$j run "$SWEEP" -o j$j --jobs $j --quiet
+  expect_rc j$j 0
+done
+same_run j1 j2 "--jobs 2"
+same_run j1 j3 "--jobs 3"
+# the messages on stderr come in case order whatever the jobs
+run_bristle m1 run "$SWEEP" -o m1 --jobs 1
+run_bristle m2 run "$SWEEP" -o m2 --jobs 2
+if diff <(grep -o 'case [^:]*:' m1.err) <(grep -o 'case [^:]*:' m2.err) >/dev/null; then pass; else fail "--jobs 2: case messages not in case order"; fi
+
+# ---- --shard + merge ----------------------------------------------------------------------------
+for k in 1 2 3; do
+  run_bristle s$k run "$SWEEP" -o s$k --shard $k/3 --quiet
+  expect_rc s$k 0
+done
+n2=$(grep -c '"index":' s2/summary.json || true)
+if ((n2 == 3 + 1)); then pass; else fail "shard 2/3 of 8 cases: expected 3 cases (+ the shard's index), found $n2 index members"; fi
+if grep -q '"index": 1,' s2/summary.json && grep -q '"count": 3' s2/summary.json; then pass; else fail "shard 2/3: summary.json does not record its cases' indices / the shard"; fi
+run_bristle merge merge s3 s1 s2 -o merged
+expect_rc merge 0
+same_run j1 merged "merge of 3 shards"
+if grep -q '"merged_from"' merged/summary.json && grep -q '"count": 1' merged/summary.json; then pass; else fail "merged summary: no merged_from / shard 1 of 1"; fi
+# case files are hard links where possible
+if [[ $(stat -c %h merged/mu_s=0.1,mu_k=0.1/steps.csv) -ge 2 ]]; then pass; else fail "merge copied instead of linking on one file system"; fi
+# more shards than cases: empty shards merge too
+for k in $(seq 10); do run_bristle e$k run "$SWEEP" -o e$k --shard $k/10 --quiet; done
+expect_rc e10 0
+run_bristle emerge merge $(seq -f 'e%g' 10) -o emerged
+expect_rc emerge 0
+same_run j1 emerged "merge of 10 shards, 2 of them empty"
+
+# ---- refusals -------------------------------------------------------------------------------------
+refuse() { # refuse NAME PATTERN ARGS...: exit 2, message matching PATTERN, OUT not made
+  local name=$1 pat=$2
+  shift 2
+  run_bristle "$name" "$@"
+  expect_rc "$name" 2
+  if grep -q -- "$pat" "$name.err"; then pass; else fail "'$LAST': no message matching '$pat'"; sed 's/^/    stderr: /' "$name.err" >&2; fi
+}
+refuse miss "missing: 3" merge s1 s2 -o nope
+refuse twice "both shard 1/3" merge s1 s1 s2 -o nope
+cp -r s3 s3other
+sed -i 's/"scene_digest": "fnv1a64:[0-9a-f]*"/"scene_digest": "fnv1a64:0000000000000000"/' s3other/summary.json
+refuse scene "different scenes" merge s1 s2 s3other -o nope
+refuse nrun "same N" merge s1 e2 -o nope
+refuse notrun "summary.json" merge s1 s2 "$SRC/scenes" -o nope
+if [[ ! -e nope ]] && ! ls -d nope.tmp-* >/dev/null 2>&1; then pass; else fail "a refused merge left nope or nope.tmp-*"; fi
+refuse exists "exists" merge s1 s2 s3 -o merged
+run_bristle forced merge s1 s2 s3 -o merged --force
+expect_rc forced 0
+refuse shard0 "expected K/N" run "$SWEEP" --shard 0/3 -o x
+refuse shard4 "expected K/N" run "$SWEEP" --shard 4/3 -o x
+refuse shardw "expected K/N" run "$SWEEP" --shard two -o x
+refuse jobsn "expected a whole number" run "$SWEEP" --jobs -1 -o x
+refuse jobsw "expected a whole number" run "$SWEEP" --jobs many -o x
+refuse musage "usage: bristle merge" merge s1
+
+# ---- the worked examples of docs/scaling.md, as written -----------------------------------------
+mkdir -p bin
+ln -s "$BIN" bin/bristle
+export PATH="$TMP/bin:$PATH"
+example() { # the sh block after <!-- scaling-example:NAME -->
+  awk -v tag="<!-- scaling-example:$1 -->" '
+    $0 == tag { on = 1; next }
+    on && /^```sh$/ { code = 1; next }
+    code && /^```$/ { exit }
+    code { print }' "$SRC/docs/scaling.md"
+}
+HAVE_PLOT=1
+plot_probe=$("$BIN" plot . --kind loop 2>&1 || true)
+[[ $plot_probe == *"built without plots"* ]] && HAVE_PLOT=0
+mkdir -p ex && cd ex
+ln -s "$SRC/scenes" scenes
+"$BIN" run scenes/sweep/design-study.scene -o whole --quiet
+example gnu-parallel >gnu-parallel.sh
+[[ -s gnu-parallel.sh ]] || fail "docs/scaling.md: no gnu-parallel example"
+((HAVE_PLOT)) || sed -i '/bristle plot/d' gnu-parallel.sh
+if ! command -v parallel >/dev/null 2>&1; then
+  fail "GNU parallel is not installed (scripts/setup.sh installs it: apt-get install parallel)"
+elif bash -euo pipefail gnu-parallel.sh >gnu.out 2>gnu.err; then
+  pass
+  same_run whole study "docs/scaling.md GNU parallel example"
+  if [[ $(awk -F'\t' 'NR > 1 && $7 == 0' shards/joblog.tsv | wc -l) == 4 ]]; then pass; else fail "joblog: not 4 shards with exit 0"; fi
+  if ((HAVE_PLOT)); then [[ -s study/plots/hysteresis.png ]] && pass || fail "example: no study/plots/hysteresis.png"; fi
+else
+  fail "docs/scaling.md GNU parallel example failed"
+  sed 's/^/    /' gnu.err >&2
+fi
+example slurm >sweep.sbatch
+[[ -s sweep.sbatch ]] || fail "docs/scaling.md: no slurm example"
+rm -rf shards logs && mkdir shards logs
+slurm_ok=1
+for k in 1 2 3; do
+  SLURM_ARRAY_TASK_ID=$k SLURM_ARRAY_TASK_COUNT=3 SLURM_CPUS_PER_TASK=2 \
+    bash sweep.sbatch >"logs/$k.out" 2>&1 || { slurm_ok=0; sed 's/^/    /' "logs/$k.out" >&2; }
+done
+if ((slurm_ok)); then pass; else fail "docs/scaling.md Slurm script failed as an array task"; fi
+if "$BIN" merge shards/* -o study --force --quiet 2>slurm-merge.err; then
+  same_run whole study "docs/scaling.md Slurm array (3 tasks)"
+else
+  fail "merge of the Slurm shards failed"
+  sed 's/^/    /' slurm-merge.err >&2
+fi
+cd ..
+
+echo "cli_scale: $checks checks, $failures failed"
+((failures == 0))
