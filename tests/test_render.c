@@ -381,6 +381,49 @@ int main(void)
         CHECK_MSG(memcmp(a, b, 4 * W * H) == 0, "worker-thread PNG equals the synchronous frame");
       free(b);
       CHECK_MSG(access(OUT "/worker_1.png.tmp", F_OK) != 0, "no temporary left behind");
+      /* three encoders (bristle run --jobs 4): frames of different loads, finished in
+       * any order, each equal to its frame from the one-encoder renderer */
+      bristle_render_options o3 = ot;
+      o3.encoders = 3;
+      bristle_renderer *r3 = NULL;
+      CHECK(bristle_renderer_alloc(&o3, msg, sizeof msg, &r3) == BRISTLE_OK);
+      if (r3) {
+        const int states[6] = { BRISTLE_STATE_FREE, BRISTLE_STATE_STICK, BRISTLE_STATE_SLIP,
+                                BRISTLE_STATE_STICK, BRISTLE_STATE_SLIP, BRISTLE_STATE_FREE };
+        char p1[256], p3[256];
+        for (int k = 0; k < 6; k++) {
+          frame_of(&fb, states[k], &in);
+          snprintf(p1, sizeof p1, OUT "/enc1_%d.png", k);
+          snprintf(p3, sizeof p3, OUT "/enc3_%d.png", k);
+          CHECK(bristle_render_frame_png(rt, &in, p1) == BRISTLE_OK);
+          CHECK(bristle_render_frame_png(r3, &in, p3) == BRISTLE_OK);
+        }
+        CHECK(bristle_render_flush(rt) == BRISTLE_OK);
+        CHECK(bristle_render_flush(r3) == BRISTLE_OK);
+        int same = 0;
+        for (int k = 0; k < 6; k++) {
+          uint8_t *x = NULL, *y = NULL;
+          int wx = 0, hx = 0, wy = 0, hy = 0;
+          snprintf(p1, sizeof p1, OUT "/enc1_%d.png", k);
+          snprintf(p3, sizeof p3, OUT "/enc3_%d.png", k);
+          if (bristle_render_read_png(p1, &wx, &hx, &x) == BRISTLE_OK &&
+              bristle_render_read_png(p3, &wy, &hy, &y) == BRISTLE_OK && wx == wy && hx == hy)
+            same += memcmp(x, y, (size_t)4 * wx * hx) == 0;
+          free(x);
+          free(y);
+        }
+        CHECK_MSG(same == 6, "3 encoders: every frame equals the 1-encoder frame");
+        frame_of(&fb, BRISTLE_STATE_SLIP, &in);
+        in.trail = trail;
+        in.trail_n = 3;
+      }
+      bristle_renderer_free(r3);
+      bristle_render_options obad = ot;
+      obad.encoders = 17;
+      bristle_renderer *rbad = NULL;
+      CHECK_MSG(bristle_renderer_alloc(&obad, msg, sizeof msg, &rbad) == BRISTLE_EINVAL,
+                "17 encoders are refused");
+      bristle_renderer_free(rbad);
       /* the text panel changes the top-left region */
       bristle_render_options onot = ot;
       onot.draw &= ~(unsigned)BRISTLE_DRAW_TEXT;

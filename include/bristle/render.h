@@ -106,6 +106,8 @@ typedef struct {
   double plate_thickness;       /**< drawn plate thickness / L (default 0.12) */
   int tube_sides;               /**< polygon sides of the tube, 6 .. 64 (default 24) */
   int png_level;                /**< zlib level 0 .. 9 (default 1; filter NONE) */
+  int encoders;                 /**< PNG encoder threads 1 .. 16 (default 1): frames are
+                                     encoded while the next ones draw (bristle run: --jobs) */
   bristle_edge edge;            /**< the edge (type NONE: no plate) */
   /** box to frame, nondimensional: the whole cycle, so frames do not jump.
    *  bounds[0..2] = min, bounds[3..5] = max; min > max (the default) = frame each

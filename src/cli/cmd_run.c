@@ -283,6 +283,7 @@ typedef struct {
   run_progress *prog;
   const char *work;       /* where everything is written until the rename */
   const char *shown;      /* what messages name: the final directory */
+  int jobs;
   int worst, render_worst, io_failed;
 } run_ctx;
 
@@ -393,9 +394,11 @@ static int write_case_files(run_ctx *ctx, const case_result *r, const char *dir,
 
 static void draw_case_frames(run_ctx *ctx, case_result *r, const char *dir, const char *sdir)
 {
+  /* frames are drawn on this thread (and llvmpipe's); the other cores encode */
+  int encoders = ctx->jobs > 2 ? ctx->jobs - 1 : 1;
   run_frames_job job = { ctx->scene_path, &r->c, bristle_scene_case_count(ctx->scene), r->w,
                          &r->edge, &r->sc, &r->cyc, dir, sdir, run_progress_frame,
-                         &r->progress };
+                         &r->progress, encoders > 16 ? 16 : encoders };
   int rc = run_frames(&job, ctx->quiet);
   if (rc != EXIT_OK) {
     ctx->render_worst = rc; /* later cases still solve, but draw nothing more */
@@ -726,7 +729,7 @@ int cmd_run(int argc, char **argv)
     return code;
   }
   size_t n = shard_cases(cases, total, o.shard_index, o.shard_count);
-  run_ctx ctx = { o.path, scene, cases, n, o.quiet, &prog, od.tmp, od.target,
+  run_ctx ctx = { o.path, scene, cases, n, o.quiet, &prog, od.tmp, od.target, o.jobs,
                   EXIT_OK, EXIT_OK, 0 };
   g_stop = 0;
   struct sigaction old_int, old_term;

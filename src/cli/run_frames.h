@@ -25,6 +25,7 @@ typedef struct {
                                  run writes into a temporary renamed to OUT at the end */
   void (*on_frame)(size_t done, size_t total, void *ctx); /* after each frame (may be NULL) */
   void *on_frame_ctx;
+  int encoders;               /* PNG encoder threads (0: 1); composite frames have one writer */
 } run_frames_job;
 
 /* EXIT_OK, or EXIT_BADINPUT after printing "SCENE:LINE: ..." (no renderer in this

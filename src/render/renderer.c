@@ -1,6 +1,6 @@
 /*
  * renderer.c — the frame loop: context, programs, FBOs, meshes, draw, resolve,
- * read back, overlay, and the PNG worker thread.
+ * read back, overlay, and the PNG worker threads (opt.encoders of them).
  *
  * Every frame: rebuild the meshes on the CPU (a few thousand vertices: cheaper
  * than keeping them in step), upload them into one VBO/EBO, draw into a 4x MSAA
@@ -12,8 +12,9 @@
  * gradient is composited on the CPU (exactly the "over" operator on the
  * premultiplied resolve) instead of shading a full-screen layer into the MSAA
  * buffer: that layer cost llvmpipe ~19 ms at 1080p. The PNG path hands the buffer
- * to the worker, which draws the text and then composites and converts each row
- * as libpng takes it, while the next frame renders.
+ * to a worker, which draws the text and then composites and converts each row
+ * as libpng takes it, while the next frame renders. With several encoders, frames are
+ * encoded concurrently, each into its own file, so their order does not matter.
  */
 #include "render/render_impl.h"
 #include "render/gl_table.h"
@@ -30,7 +31,10 @@
 #include <string.h>
 #include <time.h>
 
-#define NSLOTS 2
+/* encoders threads share a queue of encoders + 1 frame buffers: the frame being drawn
+ * and one per encoder */
+#define MAX_ENCODERS 16
+#define MAX_SLOTS (MAX_ENCODERS + 1)
 
 typedef struct {
   uint8_t *pixels;   /* BGRA, bottom-up */
@@ -86,14 +90,15 @@ struct bristle_renderer {
   char info[320];
   char err[512];
 
-  /* PNG worker */
-  pthread_t thread;
-  int thread_started;
+  /* PNG workers */
+  pthread_t threads[MAX_ENCODERS];
+  int nthreads;
   pthread_mutex_t mu;
   pthread_cond_t cv;
-  png_job slots[NSLOTS];
-  int slot_busy[NSLOTS];
-  int fifo[NSLOTS], fifo_head, fifo_count;
+  int nslots;
+  png_job slots[MAX_SLOTS];
+  int slot_busy[MAX_SLOTS];
+  int fifo[MAX_SLOTS], fifo_head, fifo_count;
   int stop;
   int worker_status;
   char worker_err[512];
@@ -154,6 +159,7 @@ void bristle_render_options_default(bristle_render_options *o)
   o->plate_thickness = 0.12;
   o->tube_sides = 24;
   o->png_level = 1;
+  o->encoders = 1;
   o->edge.type = BRISTLE_EDGE_NONE;
   o->edge.lbar = 1;
   o->bounds[0] = o->bounds[1] = o->bounds[2] = 1;
@@ -220,6 +226,10 @@ static int check_options(const bristle_render_options *o, char *msg, size_t n)
   }
   if (o->png_level < 0 || o->png_level > 9) {
     snprintf(msg, n, "png level %d: expected 0..9", o->png_level);
+    return BRISTLE_EINVAL;
+  }
+  if (o->encoders < 0 || o->encoders > MAX_ENCODERS) { /* 0 is taken as 1 */
+    snprintf(msg, n, "encoders %d: expected 1..%d", o->encoders, MAX_ENCODERS);
     return BRISTLE_EINVAL;
   }
   if (!(o->force_scale >= 0) || !(o->force_reference >= 0) || !(o->plate_thickness >= 0)) {
@@ -394,7 +404,7 @@ static void *worker_main(void *arg)
     if (!r->fifo_count && r->stop)
       break;
     int s = r->fifo[r->fifo_head];
-    r->fifo_head = (r->fifo_head + 1) % NSLOTS;
+    r->fifo_head = (r->fifo_head + 1) % r->nslots;
     r->fifo_count--;
     pthread_mutex_unlock(&r->mu);
 
@@ -463,7 +473,8 @@ int bristle_renderer_alloc(const bristle_render_options *opt, char *message, siz
   r->scratch = malloc(bytes);
   r->scratch_spans = malloc(nspan * sizeof(render_span));
   int oom = !r->scratch || !r->scratch_spans;
-  for (int i = 0; i < NSLOTS; i++) {
+  r->nslots = (opt->encoders > 0 ? opt->encoders : 1) + 1;
+  for (int i = 0; i < r->nslots; i++) {
     r->slots[i].pixels = malloc(bytes);
     r->slots[i].spans = malloc(nspan * sizeof(render_span));
     oom |= !r->slots[i].pixels || !r->slots[i].spans;
@@ -483,12 +494,14 @@ int bristle_renderer_alloc(const bristle_render_options *opt, char *message, siz
     bristle_renderer_free(r);
     return st;
   }
-  if (pthread_create(&r->thread, NULL, worker_main, r) != 0) {
-    snprintf(message, message_len, "pthread_create: cannot start the PNG worker");
+  while (r->nthreads < r->nslots - 1 &&
+         pthread_create(&r->threads[r->nthreads], NULL, worker_main, r) == 0)
+    r->nthreads++;
+  if (r->nthreads == 0) { /* fewer encoders than asked for is slower, not wrong */
+    snprintf(message, message_len, "pthread_create: cannot start a PNG worker");
     bristle_renderer_free(r);
     return BRISTLE_ENOMEM;
   }
-  r->thread_started = 1;
   *out = r;
   return BRISTLE_OK;
 }
@@ -506,12 +519,13 @@ void bristle_renderer_free(bristle_renderer *r)
             100 * r->prof_area / r->prof_frames, 100 * r->prof_blit_area / r->prof_frames,
             (double)r->prof_blits / r->prof_frames);
   }
-  if (r->thread_started) {
+  if (r->nthreads) {
     pthread_mutex_lock(&r->mu);
     r->stop = 1;
     pthread_cond_broadcast(&r->cv);
     pthread_mutex_unlock(&r->mu);
-    pthread_join(r->thread, NULL);
+    for (int k = 0; k < r->nthreads; k++)
+      pthread_join(r->threads[k], NULL);
   }
   if (r->be) {
     if (r->gl.DeleteProgram && r->be->make_current(r->be) == 0) {
@@ -528,7 +542,7 @@ void bristle_renderer_free(bristle_renderer *r)
     }
     r->be->destroy(r->be);
   }
-  for (int i = 0; i < NSLOTS; i++) {
+  for (int i = 0; i < r->nslots; i++) {
     free(r->slots[i].pixels);
     free(r->slots[i].spans);
     free(r->slots[i].path);
@@ -1085,7 +1099,7 @@ int bristle_render_frame_png(bristle_renderer *r, const bristle_render_frame_inp
   pthread_mutex_lock(&r->mu);
   int s = -1;
   for (;;) {
-    for (int i = 0; i < NSLOTS && s < 0; i++)
+    for (int i = 0; i < r->nslots && s < 0; i++)
       if (!r->slot_busy[i])
         s = i;
     if (s >= 0)
@@ -1108,7 +1122,7 @@ int bristle_render_frame_png(bristle_renderer *r, const bristle_render_frame_inp
   }
   pthread_mutex_lock(&r->mu);
   if (st == BRISTLE_OK) {
-    r->fifo[(r->fifo_head + r->fifo_count) % NSLOTS] = s;
+    r->fifo[(r->fifo_head + r->fifo_count) % r->nslots] = s;
     r->fifo_count++;
   } else {
     r->slot_busy[s] = 0;
@@ -1125,7 +1139,7 @@ int bristle_render_flush(bristle_renderer *r)
   pthread_mutex_lock(&r->mu);
   for (;;) {
     int busy = 0;
-    for (int i = 0; i < NSLOTS; i++)
+    for (int i = 0; i < r->nslots; i++)
       busy |= r->slot_busy[i];
     if (!busy)
       break;
