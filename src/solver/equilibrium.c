@@ -16,7 +16,6 @@
 #include "solver/solver_impl.h"
 
 #include <gsl/gsl_errno.h>
-#include <gsl/gsl_linalg.h>
 #include <gsl/gsl_multiroots.h>
 #include <math.h>
 #include <stdio.h>
@@ -296,37 +295,70 @@ static double max_abs(const gsl_vector *v)
   return isfinite(m) ? m : INFINITY;
 }
 
-/* 1-norm condition estimate of the n x n Jacobian (exact inverse: n <= 5). */
+/* In-place inverse of the n x n matrix a (n <= 5) by Gauss-Jordan with partial
+ * pivoting; 0 when a pivot is zero. GSL's LU_decomp + LU_invert took 6 % of a load
+ * cycle on 5 x 5 matrices, mostly in their blocking and BLAS calls. */
+static int invert_small(double *a, int n)
+{
+  int perm[5];
+  for (int k = 0; k < n; k++) {
+    int p = k;
+    for (int i = k + 1; i < n; i++)
+      if (fabs(a[i * n + k]) > fabs(a[p * n + k]))
+        p = i;
+    perm[k] = p;
+    if (p != k)
+      for (int j = 0; j < n; j++) {
+        double t = a[k * n + j];
+        a[k * n + j] = a[p * n + j];
+        a[p * n + j] = t;
+      }
+    double piv = a[k * n + k];
+    if (piv == 0)
+      return 0;
+    a[k * n + k] = 1.0;
+    for (int j = 0; j < n; j++)
+      a[k * n + j] /= piv;
+    for (int i = 0; i < n; i++) {
+      if (i == k)
+        continue;
+      double f = a[i * n + k];
+      a[i * n + k] = 0.0;
+      for (int j = 0; j < n; j++)
+        a[i * n + j] -= f * a[k * n + j];
+    }
+  }
+  /* row swaps of A are column swaps of its inverse, undone in reverse order */
+  for (int k = n - 1; k >= 0; k--)
+    if (perm[k] != k)
+      for (int i = 0; i < n; i++) {
+        double t = a[i * n + k];
+        a[i * n + k] = a[i * n + perm[k]];
+        a[i * n + perm[k]] = t;
+      }
+  return 1;
+}
+
+static double norm_1(const double *a, int n)
+{
+  double m = 0;
+  for (int j = 0; j < n; j++) {
+    double c = 0;
+    for (int i = 0; i < n; i++)
+      c += fabs(a[i * n + j]);
+    m = fmax(m, c);
+  }
+  return m;
+}
+
+/* 1-norm condition number of the n x n Jacobian (exact inverse: n <= 5). */
 static double condition_1norm(const double *J, int n)
 {
-  double a[25], inv[25];
-  int signum;
-  memcpy(a, J, sizeof(double) * n * n);
-  gsl_matrix_view A = gsl_matrix_view_array(a, n, n);
-  gsl_matrix_view I = gsl_matrix_view_array(inv, n, n);
-  size_t pd[5];
-  gsl_permutation p = { (size_t)n, pd };
-  double norm_a = 0, norm_i = 0;
-  for (int j = 0; j < n; j++) {
-    double c = 0;
-    for (int i = 0; i < n; i++)
-      c += fabs(J[i * n + j]);
-    norm_a = fmax(norm_a, c);
-  }
-  if (gsl_linalg_LU_decomp(&A.matrix, &p, &signum) != GSL_SUCCESS)
+  double inv[25];
+  memcpy(inv, J, sizeof(double) * n * n);
+  if (!invert_small(inv, n))
     return INFINITY;
-  for (int i = 0; i < n; i++)
-    if (a[i * n + i] == 0)
-      return INFINITY;
-  if (gsl_linalg_LU_invert(&A.matrix, &p, &I.matrix) != GSL_SUCCESS)
-    return INFINITY;
-  for (int j = 0; j < n; j++) {
-    double c = 0;
-    for (int i = 0; i < n; i++)
-      c += fabs(inv[i * n + j]);
-    norm_i = fmax(norm_i, c);
-  }
-  return norm_a * norm_i;
+  return norm_1(J, n) * norm_1(inv, n);
 }
 
 /* ---- the public solve ----------------------------------------------------- */
