@@ -1,6 +1,7 @@
 #!/bin/bash
 # bench/growth.sh — how the run time of `bristle run` grows with the number of load
-# increments and with the number of frames (issue 8, part 6).
+# increments, the number of frames and the number of cases of a sweep, and what
+# --jobs buys (issue 8, parts 4 and 6).
 #
 #   bench/growth.sh [--quick]             (from anywhere; BUILD=./build, REPEATS=3)
 #
@@ -10,6 +11,9 @@
 #               unit = one load increment (steps_up + steps_down of them);
 #   frames      the same cycle (20 + 20 increments) with [render] 1280x720, iso,
 #               frames = 10, 30, 100, 300; unit = one frame (rendered and written).
+#   sweep       scenes/sweep/design-study.scene at one lay angle, mu_s = a list of 1, 4,
+#               16, 64 values (100 + 100 increments each); unit = one case; run with
+#               --jobs 1 and --jobs 2: median wall of each and their ratio.
 # Every case runs REPEATS times one after the other (nothing else of ours runs
 # meanwhile: the machine has 2 cores); the wall time is process start to exit, with
 # --force into the same output directory. The table: parameter, units, median wall
@@ -18,14 +22,14 @@
 # figure for the same thing (the solver's seconds for the increments, from "N/N
 # increments, T s"; the ms/frame "rendered and written" for the frames), median over
 # the repeats. The load average is printed before and after: the machine is shared.
-# --quick: the increments sweep only up to 200 and frames only up to 100.
+# --quick: increments only up to 200, frames up to 100, sweeps up to 16 cases.
 set -euo pipefail
 
 QUICK=0
 for a in "$@"; do
   case "$a" in
     --quick) QUICK=1 ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    -h|--help) awk 'NR > 1 && !/^#/ { exit } NR > 1' "$0"; exit 0 ;;
     *) echo "bench/growth.sh: unknown argument '$a' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -44,9 +48,11 @@ trap 'rm -rf "$TMP"' EXIT
 
 INCREMENTS=(25 50 100 200 400 800)
 FRAMES=(10 30 100 300)
+CASES=(1 4 16 64)
 if [ "$QUICK" = 1 ]; then
   INCREMENTS=(25 50 100 200)
   FRAMES=(10 30 100)
+  CASES=(1 4 16)
 fi
 
 median() { # numbers on stdin -> their median
@@ -56,12 +62,14 @@ median() { # numbers on stdin -> their median
 
 now() { date +%s.%N; }
 
-# run_case SCENE: REPEATS runs; sets WALL (median s) and OWN (median of the run's own figure)
+# run_case SCENE KIND [ARGS...]: REPEATS runs; sets WALL (median s) and OWN (median of
+# the run's own figure)
 run_case() {
   local scene=$1 kind=$2 walls=() owns=() t0 t1 log=$TMP/log
+  shift 2
   for ((i = 0; i < REPEATS; i++)); do
     t0=$(now)
-    "$BRISTLE" run "$scene" -o "$TMP/out" --force >"$log" 2>&1 || {
+    "$BRISTLE" run "$scene" -o "$TMP/out" --force "$@" >"$log" 2>&1 || {
       echo "bench/growth.sh: bristle run $scene failed:" >&2
       cat "$log" >&2
       exit 1
@@ -123,5 +131,32 @@ for f in "${FRAMES[@]}"; do
   printf '%-22s %7d %12.4f %14.3g %16s %16s\n' "frames=$f (720p)" "$f" "$WALL" "$per" "$marg" "$own"
   prev_n=$f
   prev_t=$WALL
+done
+scene_sweep() { # n -> the design study at lay angle 45 with n values of mu_s
+  awk -v n="$1" '
+    /^lay_angle/ { print "lay_angle = 45"; next }
+    /^mu_s/ { printf "mu_s = "; for (i = 0; i < n; i++) printf "%s%.6g", i ? ", " : "", 0.01 + 0.3 * i / (n > 1 ? n - 1 : 1); print ""; next }
+    { print }' "$ROOT/scenes/sweep/design-study.scene"
+}
+
+printf '\n%-22s %7s %14s %14s %10s %16s\n' parameter cases "jobs 1 s" "jobs 2 s" "ratio" "marginal s/case"
+prev_n=0
+prev_t=0
+for n in "${CASES[@]}"; do
+  s=$TMP/sweep_$n.scene
+  scene_sweep "$n" >"$s"
+  run_case "$s" increments --jobs 1
+  w1=$WALL
+  run_case "$s" increments --jobs 2
+  w2=$WALL
+  if [ "$prev_n" -gt 0 ]; then
+    marg=$(printf '%.3g' "$(echo "($w1 - $prev_t) / ($n - $prev_n)" | bc -l)")
+  else
+    marg=-
+  fi
+  printf '%-22s %7d %14.4f %14.4f %10.2f %16s\n' "sweep of $n cases" "$n" "$w1" "$w2" \
+    "$(echo "$w1 / $w2" | bc -l)" "$marg"
+  prev_n=$n
+  prev_t=$w1
 done
 echo "bench/growth.sh: done; $(uptime | sed 's/.*load/load/')"
