@@ -12,7 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-static int set_err(size_t errlen, char *err, const char *fmt, ...)
+int io_err(size_t errlen, char *err, const char *fmt, ...)
 {
   if (err && errlen) {
     va_list ap;
@@ -28,28 +28,28 @@ static char *slurp(const char *path, size_t *len, size_t errlen, char *err)
 {
   struct stat st;
   if (stat(path, &st) != 0) {
-    set_err(errlen, err, "%s: %s", path, strerror(errno));
+    io_err(errlen, err, "%s: %s", path, strerror(errno));
     return NULL;
   }
   if (!S_ISREG(st.st_mode)) {
-    set_err(errlen, err, "%s: not a regular file", path);
+    io_err(errlen, err, "%s: not a regular file", path);
     return NULL;
   }
   if ((uintmax_t)st.st_size > IO_READ_MAX_FILE) {
-    set_err(errlen, err, "%s: file too large (%jd bytes; at most %zu)", path, (intmax_t)st.st_size,
+    io_err(errlen, err, "%s: file too large (%jd bytes; at most %zu)", path, (intmax_t)st.st_size,
             IO_READ_MAX_FILE);
     return NULL;
   }
   FILE *fp = fopen(path, "rb");
   if (!fp) {
-    set_err(errlen, err, "%s: %s", path, strerror(errno));
+    io_err(errlen, err, "%s: %s", path, strerror(errno));
     return NULL;
   }
   size_t cap = (size_t)st.st_size + 1;
   char *buf = malloc(cap);
   if (!buf) {
     fclose(fp);
-    set_err(errlen, err, "%s: out of memory", path);
+    io_err(errlen, err, "%s: out of memory", path);
     return NULL;
   }
   size_t n = fread(buf, 1, cap - 1, fp);
@@ -57,7 +57,7 @@ static char *slurp(const char *path, size_t *len, size_t errlen, char *err)
   fclose(fp);
   if (bad) {
     free(buf);
-    set_err(errlen, err, "%s: read error", path);
+    io_err(errlen, err, "%s: read error", path);
     return NULL;
   }
   buf[n] = '\0';
@@ -83,9 +83,9 @@ int io_csv_parse(const char *name, const char *text, size_t len, io_csv *csv, si
   memset(csv, 0, sizeof *csv);
   snprintf(csv->name, sizeof csv->name, "%s", name ? name : "(csv)");
   if (!text || len == 0)
-    return set_err(errlen, err, "%s:1: empty file (expected a header line)", csv->name);
+    return io_err(errlen, err, "%s:1: empty file (expected a header line)", csv->name);
   if (len > IO_READ_MAX_FILE)
-    return set_err(errlen, err, "%s: too large", csv->name);
+    return io_err(errlen, err, "%s: too large", csv->name);
   /* upper bounds: rows <= newlines + 1, cells <= len + rows */
   size_t lines = 1;
   for (size_t i = 0; i < len; i++)
@@ -95,7 +95,7 @@ int io_csv_parse(const char *name, const char *text, size_t len, io_csv *csv, si
   csv->line = malloc(lines * sizeof *csv->line);
   if (!csv->pool || !csv->line) {
     io_csv_free(csv);
-    return set_err(errlen, err, "%s: out of memory", name);
+    return io_err(errlen, err, "%s: out of memory", name);
   }
   size_t pool_n = 0, cells_cap = 0, ncells = 0, row = 0;
   size_t lineno = 0;
@@ -111,7 +111,7 @@ int io_csv_parse(const char *name, const char *text, size_t len, io_csv *csv, si
       l--;
     if (end - pos > IO_CSV_MAX_LINE) {
       io_csv_free(csv);
-      return set_err(errlen, err, "%s:%zu: line longer than %zu bytes", name, lineno,
+      return io_err(errlen, err, "%s:%zu: line longer than %zu bytes", name, lineno,
                      IO_CSV_MAX_LINE);
     }
     if (l == 0) { /* blank lines are skipped */
@@ -120,12 +120,12 @@ int io_csv_parse(const char *name, const char *text, size_t len, io_csv *csv, si
     }
     if (memchr(text + pos, '\0', l)) {
       io_csv_free(csv);
-      return set_err(errlen, err, "%s:%zu: NUL byte in a text file", name, lineno);
+      return io_err(errlen, err, "%s:%zu: NUL byte in a text file", name, lineno);
     }
     /* split on commas (the writer never quotes; a quote is an error) */
     if (memchr(text + pos, '"', l)) {
       io_csv_free(csv);
-      return set_err(errlen, err, "%s:%zu: quoted fields are not supported", name, lineno);
+      return io_err(errlen, err, "%s:%zu: quoted fields are not supported", name, lineno);
     }
     size_t ncol = 1;
     for (size_t i = 0; i < l; i++)
@@ -134,14 +134,14 @@ int io_csv_parse(const char *name, const char *text, size_t len, io_csv *csv, si
     if (row == 0) {
       if (ncol > IO_CSV_MAX_COLS) {
         io_csv_free(csv);
-        return set_err(errlen, err, "%s:%zu: %zu columns (at most %d)", name, lineno, ncol,
+        return io_err(errlen, err, "%s:%zu: %zu columns (at most %d)", name, lineno, ncol,
                        IO_CSV_MAX_COLS);
       }
       csv->ncols = ncol;
     } else if (ncol != csv->ncols) {
       size_t nc = csv->ncols;
       io_csv_free(csv);
-      return set_err(errlen, err, "%s:%zu: %zu fields, the header has %zu (truncated or malformed row)",
+      return io_err(errlen, err, "%s:%zu: %zu fields, the header has %zu (truncated or malformed row)",
                      name, lineno, ncol, nc);
     }
     if (ncells + ncol > cells_cap) {
@@ -151,7 +151,7 @@ int io_csv_parse(const char *name, const char *text, size_t len, io_csv *csv, si
       size_t *c = realloc(csv->cell, cap * sizeof *c);
       if (!c) {
         io_csv_free(csv);
-        return set_err(errlen, err, "%s: out of memory", name);
+        return io_err(errlen, err, "%s: out of memory", name);
       }
       csv->cell = c;
       cells_cap = cap;
@@ -176,7 +176,7 @@ int io_csv_parse(const char *name, const char *text, size_t len, io_csv *csv, si
   }
   if (row == 0) {
     io_csv_free(csv);
-    return set_err(errlen, err, "%s:1: empty file (expected a header line)", name);
+    return io_err(errlen, err, "%s:1: empty file (expected a header line)", name);
   }
   csv->nrows = row - 1;
   return 0;
@@ -213,7 +213,7 @@ int io_csv_numbers(const io_csv *csv, const char *name, double *out, size_t errl
 {
   int c = io_csv_col(csv, name);
   if (c < 0)
-    return set_err(errlen, err, "%s:%zu: no column '%s' in the header", csv->name,
+    return io_err(errlen, err, "%s:%zu: no column '%s' in the header", csv->name,
                    csv->line ? csv->line[0] : (size_t)1, name);
   for (size_t r = 0; r < csv->nrows; r++) {
     const char *s = io_csv_cell(csv, r, c);
@@ -221,7 +221,7 @@ int io_csv_numbers(const io_csv *csv, const char *name, double *out, size_t errl
     errno = 0;
     double v = strtod(s, &end);
     if (end == s || *end != '\0' || !isfinite(v)) {
-      return set_err(errlen, err, "%s:%zu: column '%s': '%.40s' is not a finite number", csv->name,
+      return io_err(errlen, err, "%s:%zu: column '%s': '%.40s' is not a finite number", csv->name,
                      csv->line[r + 1], name, s);
     }
     out[r] = v;
@@ -259,7 +259,7 @@ static size_t jfail(jparser *P, const char *what)
   if (!P->failed) {
     size_t line, col;
     jpos(P, &line, &col);
-    set_err(P->errlen, P->err, "%s:%zu:%zu: %s", P->name, line, col, what);
+    io_err(P->errlen, P->err, "%s:%zu:%zu: %s", P->name, line, col, what);
     P->failed = 1;
   }
   return IO_J_NONE;
@@ -552,7 +552,7 @@ int io_jdoc_parse(const char *name, const char *text, size_t len, io_jdoc *js, s
 {
   memset(js, 0, sizeof *js);
   if (!text)
-    return set_err(errlen, err, "%s:1:1: empty", name);
+    return io_err(errlen, err, "%s:1:1: empty", name);
   jparser P = { name ? name : "(json)", text, text + len, text, js, errlen, err, 0 };
   size_t root = jvalue(&P, 0);
   if (root == IO_J_NONE) {

@@ -16,6 +16,10 @@
 #include <stddef.h>
 #include "io/io.h"
 
+/* vsnprintf into err (when err and errlen), returning 1: `return io_err(...)` reports a
+ * failure in one line. */
+int io_err(size_t errlen, char *err, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
 #define IO_READ_MAX_FILE ((size_t)256 << 20)
 #define IO_CSV_MAX_LINE ((size_t)1 << 16)
 #define IO_CSV_MAX_COLS 256

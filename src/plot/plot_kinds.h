@@ -37,6 +37,7 @@ int plot_columns(const io_csv *csv, const char *const *names, double **out, size
 void plot_columns_free(double **cols, size_t n);
 /* the style of case i of n (colours cycle the palette, skipping yellow) */
 void plot_case_style(size_t i, bristle_plot_style *st);
-int plot_err(size_t errlen, char *err, const char *fmt, ...);
+/* the reporting helper of io/read.h under the name the plot code uses */
+#define plot_err io_err
 
 #endif

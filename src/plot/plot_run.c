@@ -5,7 +5,6 @@
  */
 #include "plot/plot_kinds.h"
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,17 +36,6 @@ int bristle_plot_kind_parse(const char *name, bristle_plot_kind *kind)
 const char *bristle_plot_kind_name(bristle_plot_kind kind)
 {
   return (kind >= 0 && kind < BRISTLE_PLOT_KIND_COUNT) ? KIND_NAMES[kind] : "?";
-}
-
-int plot_err(size_t errlen, char *err, const char *fmt, ...)
-{
-  if (err && errlen) {
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-  }
-  return 1;
 }
 
 void plot_escape(const char *s, size_t size, char *buf)

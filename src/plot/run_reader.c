@@ -5,23 +5,11 @@
 #include "plot/run_reader.h"
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-
-static int set_err(size_t errlen, char *err, const char *fmt, ...)
-{
-  if (err && errlen) {
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-  }
-  return 1;
-}
 
 void plot_run_free(plot_run *run)
 {
@@ -51,26 +39,26 @@ int plot_run_load(const char *dir, int need, plot_run *run, size_t errlen, char 
   memset(run, 0, sizeof *run);
   struct stat st;
   if (!dir || !*dir)
-    return set_err(errlen, err, "no run directory given");
+    return io_err(errlen, err, "no run directory given");
   if (stat(dir, &st) != 0)
-    return set_err(errlen, err, "run directory %s: %s (make one with: bristle run SCENE -o %s)", dir,
+    return io_err(errlen, err, "run directory %s: %s (make one with: bristle run SCENE -o %s)", dir,
                    strerror(errno), dir);
   if (!S_ISDIR(st.st_mode))
-    return set_err(errlen, err, "%s is not a directory (expected a run directory from bristle run)", dir);
+    return io_err(errlen, err, "%s is not a directory (expected a run directory from bristle run)", dir);
   snprintf(run->dir, sizeof run->dir, "%s", dir);
   char path[4400];
   snprintf(path, sizeof path, "%s/summary.json", dir);
   io_jdoc js;
   if (io_jdoc_read(path, &js, errlen, err)) {
     if (stat(path, &st) != 0)
-      set_err(errlen, err, "%s: missing (not a finished run directory? bristle run writes it last)",
+      io_err(errlen, err, "%s: missing (not a finished run directory? bristle run writes it last)",
               path);
     return 1;
   }
   size_t root = 0;
   if (js.nodes[root].type != IO_J_OBJECT) {
     io_jdoc_free(&js);
-    return set_err(errlen, err, "%s:1: expected a JSON object", path);
+    return io_err(errlen, err, "%s:1: expected a JSON object", path);
   }
   snprintf(run->title, sizeof run->title, "%s", io_jdoc_string(&js, io_jdoc_get(&js, root, "title"), ""));
   size_t units = io_jdoc_get(&js, root, "units");
@@ -83,21 +71,21 @@ int plot_run_load(const char *dir, int need, plot_run *run, size_t errlen, char 
   size_t cases = io_jdoc_get(&js, root, "cases");
   if (cases == IO_J_NONE || js.nodes[cases].type != IO_J_ARRAY) {
     io_jdoc_free(&js);
-    return set_err(errlen, err, "%s: no \"cases\" array", path);
+    return io_err(errlen, err, "%s: no \"cases\" array", path);
   }
   size_t n = io_jdoc_count(&js, cases);
   if (n == 0) {
     io_jdoc_free(&js);
-    return set_err(errlen, err, "%s: \"cases\" is empty: nothing to plot", path);
+    return io_err(errlen, err, "%s: \"cases\" is empty: nothing to plot", path);
   }
   if (n > 100000) {
     io_jdoc_free(&js);
-    return set_err(errlen, err, "%s: %zu cases (at most 100000)", path, n);
+    return io_err(errlen, err, "%s: %zu cases (at most 100000)", path, n);
   }
   run->cases = calloc(n, sizeof *run->cases);
   if (!run->cases) {
     io_jdoc_free(&js);
-    return set_err(errlen, err, "out of memory");
+    return io_err(errlen, err, "out of memory");
   }
   size_t k = 0;
   for (size_t c = js.nodes[cases].first; c != IO_J_NONE; c = js.nodes[c].next, k++) {
@@ -107,7 +95,7 @@ int plot_run_load(const char *dir, int need, plot_run *run, size_t errlen, char 
     if (!name || !safe_name(name) || strlen(name) >= sizeof pc->name) {
       io_jdoc_free(&js);
       plot_run_free(run);
-      return set_err(errlen, err, "%s: case %zu: missing or unusable \"name\"", path, k + 1);
+      return io_err(errlen, err, "%s: case %zu: missing or unusable \"name\"", path, k + 1);
     }
     snprintf(pc->name, sizeof pc->name, "%s", name);
     pc->mu_s = io_jdoc_number(&js, io_jdoc_get(&js, c, "mu_s"), NAN);
