@@ -37,6 +37,18 @@ bristle_scene *cli_load_scene_reporting(const char *path, int *exit_code,
  * the shards of one sweep must come from the same scene text (bristle merge). */
 void cli_file_digest(const char *path, char *out, size_t outlen);
 
+/* [plot] in a build without plots is bad input before anything is solved (plots.c):
+ * EXIT_OK, or EXIT_BADINPUT after printing "SCENE:LINE: ...". */
+int cli_plots_check(const char *scene_path, const bristle_case *c);
+
+/* The [plot] figures of the finished run directory `out` (what messages name: `shown`)
+ * into out/plots/<kind>.<format>; messages start "bristle WHO:" and also go to on_error
+ * (may be NULL). EXIT_OK, EXIT_RENDER (a figure failed; the others are drawn) or
+ * EXIT_BADINPUT (plots/ cannot be created). */
+int cli_write_plots(const char *who, const char *out, const char *shown,
+                    const bristle_plot_settings *ps, int quiet,
+                    void (*on_error)(void *ctx, const char *message), void *ctx);
+
 /* Map a library status to the exit code. */
 int cli_exit_code(int status);
 

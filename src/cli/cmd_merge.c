@@ -12,8 +12,10 @@
  * whole scene ("shard": 1 of 1, "interrupted" if any shard was), plus "merged_from".
  * OUT is written as OUT.tmp-XXXXXX and renamed into place (io_outdir): never half a merge.
  *
- * The shards' plots/ (figures of part of the sweep) are not carried over; draw the
- * merged run's with `bristle plot OUT`.
+ * The shards' plots/ (figures of part of the sweep) are not carried over. When the scene
+ * named in the summaries is at hand with the same digest, its [plot] figures are drawn
+ * for the merged run, as `bristle run` of the whole scene would; otherwise a line says
+ * so, and `bristle plot OUT` draws them.
  */
 #include "cli/cli.h"
 #include "io/io.h"
@@ -212,6 +214,35 @@ static void merged_summary_body(FILE *fp, const merge_summary *m)
   io_json_finish(&j);
 }
 
+/* The scene's [plot] figures of the merged run: EXIT_OK (also when there are none or the
+ * scene is not at hand), EXIT_RENDER or EXIT_BADINPUT as cli_write_plots. */
+static int merge_plots(const merge_summary *m, const io_outdir *od, int quiet)
+{
+  const io_jdoc *js = &m->s[0].js;
+  const char *scene_path = io_jdoc_string(js, io_jdoc_get(js, 0, "scene"), "");
+  char digest[32];
+  cli_file_digest(scene_path, digest, sizeof digest);
+  if (strcmp(digest, m->s[0].digest) != 0) {
+    if (!quiet)
+      fprintf(stderr, "bristle merge: figures: none drawn: the scene '%s' is %s (draw them with "
+              "bristle plot %s --kind all)\n", scene_path, *digest ? "not the one the shards ran"
+              : "not at hand", od->target);
+    return EXIT_OK;
+  }
+  bristle_scene *scene = NULL;
+  bristle_diag diag = { 0 };
+  int code = EXIT_OK;
+  if (bristle_scene_load(scene_path, &scene, &diag) == BRISTLE_OK) {
+    bristle_case c;
+    bristle_scene_case(scene, 0, &c);
+    if (c.plot.enabled && cli_plots_check(scene_path, &c) == EXIT_OK)
+      code = cli_write_plots("merge", od->tmp, od->target, &c.plot, quiet, NULL, NULL);
+  }
+  bristle_scene_free(scene);
+  bristle_diag_clear(&diag);
+  return code;
+}
+
 static int write_merge(const char *out, int force, const merge_summary *m, int quiet)
 {
   io_outdir od;
@@ -239,12 +270,17 @@ static int write_merge(const char *out, int force, const merge_summary *m, int q
     io_outdir_abort(&od);
     return merge_fail("cannot write %s/summary.json: %s", od.target, strerror(err));
   }
+  int plots = m->interrupted ? EXIT_OK : merge_plots(m, &od, quiet);
+  if (plots == EXIT_BADINPUT) {
+    io_outdir_abort(&od);
+    return merge_fail("the figures could not be written");
+  }
   if (io_outdir_commit(&od, msg, sizeof msg) != 0)
     return merge_fail("%s", msg);
   if (!quiet)
     fprintf(stderr, "bristle merge: wrote %s: %zu cases from %zu shards%s\n", od.target,
             m->ncases, m->nshards, m->interrupted ? " (some shard was interrupted)" : "");
-  return EXIT_OK;
+  return plots;
 }
 
 static const char merge_usage[] = "usage: bristle merge DIR... -o OUT [--force] [--quiet]\n";

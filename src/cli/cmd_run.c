@@ -46,9 +46,6 @@
 #include "cli/run_pool.h"
 #include "cli/run_progress.h"
 #include "io/io.h"
-#ifdef BRISTLE_HAVE_PLOT
-#include "bristle/plot.h"
-#endif
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -439,72 +436,6 @@ static int finish_case(size_t i, void *ctx_)
   return ctx->io_failed;
 }
 
-/* [plot] in a build without plots is bad input before anything is solved. */
-static int plots_check(const char *scene_path, const bristle_case *c)
-{
-#ifndef BRISTLE_HAVE_PLOT
-  if (c->plot.enabled) {
-    fprintf(stderr,
-            "%s:%d: section [plot]: expected a build with plots: this build has none (install "
-            "libcairo2-dev fonts-dejavu-core and reconfigure), or remove the section\n",
-            scene_path, c->plot.line);
-    return EXIT_BADINPUT;
-  }
-#else
-  (void)scene_path;
-  (void)c;
-#endif
-  return EXIT_OK;
-}
-
-/* The [plot] figures of the finished run directory: OUT/plots/<kind>.<format>. */
-static int write_plots(run_progress *prog, const char *out, const char *shown,
-                       const bristle_plot_settings *ps, int quiet)
-{
-#ifndef BRISTLE_HAVE_PLOT
-  (void)prog;
-  (void)out;
-  (void)shown;
-  (void)ps;
-  (void)quiet;
-  return EXIT_OK;
-#else
-  char dir[4400];
-  snprintf(dir, sizeof dir, "%s/plots", out);
-  int err = io_mkdir_p(dir);
-  if (err) {
-    run_error(prog, NULL, "cannot create %s/plots: %s", shown, strerror(err));
-    return EXIT_BADINPUT;
-  }
-  bristle_plot_options opt;
-  bristle_plot_options_default(&opt);
-  opt.width_pt = ps->width_pt;
-  opt.height_pt = ps->height_pt;
-  opt.dpi = ps->dpi;
-  opt.formats = ps->formats;
-  opt.labels = ps->labels;
-  int worst = EXIT_OK;
-  for (int k = 0; k <= BRISTLE_PLOT_VALIDATION; k++) {
-    if (!(ps->kinds & (1u << k)))
-      continue;
-    char base[4500], msg[1024] = "";
-    snprintf(base, sizeof base, "%s/%s", dir, bristle_plot_kind_name((bristle_plot_kind)k));
-    int st = bristle_plot_run(out, (bristle_plot_kind)k, &opt, base, sizeof msg, msg);
-    if (st != BRISTLE_OK) {
-      run_error(prog, NULL, "plot %s: %s", bristle_plot_kind_name((bristle_plot_kind)k), msg);
-      worst = EXIT_RENDER;
-    } else if (!quiet) {
-      fprintf(stderr, "bristle run: wrote %s/plots/%s.{%s%s%s%s%s}\n", shown,
-              bristle_plot_kind_name((bristle_plot_kind)k),
-              ps->formats & 1 ? "png" : "", ps->formats & 1 && ps->formats & 6 ? "," : "",
-              ps->formats & 2 ? "svg" : "", ps->formats & 2 && ps->formats & 4 ? "," : "",
-              ps->formats & 4 ? "pdf" : "");
-    }
-  }
-  return worst;
-#endif
-}
-
 static void install_handlers(struct sigaction *old_int, struct sigaction *old_term)
 {
   struct sigaction sa;
@@ -522,8 +453,8 @@ static void restore_handlers(const struct sigaction *old_int, const struct sigac
   sigaction(SIGTERM, old_term, NULL);
 }
 
-/* A refused scene's diagnostics also go to the event log. */
-static void log_scene_error(void *prog, const char *message)
+/* A refused scene's diagnostics, and figures that cannot be drawn, also go to the log. */
+static void log_error(void *prog, const char *message)
 {
   run_progress_error(prog, NULL, message);
 }
@@ -637,7 +568,8 @@ static void write_run_summary(run_ctx *ctx, const run_options *o, size_t nrun, i
     ctx->worst = ctx->worst ? ctx->worst : 1;
   }
   if (first->plot.enabled && !interrupted) {
-    int rc = write_plots(ctx->prog, ctx->work, ctx->shown, &first->plot, o->quiet);
+    int rc = cli_write_plots("run", ctx->work, ctx->shown, &first->plot, o->quiet, log_error,
+                             ctx->prog);
     if (rc == EXIT_BADINPUT)
       ctx->io_failed = 1;
     else if (rc != EXIT_OK && ctx->render_worst == EXIT_OK)
@@ -673,7 +605,7 @@ static int prepare_run(const run_options *o, const bristle_case *first, run_prog
                        io_outdir *od)
 {
   char msg[1200] = "";
-  if (run_frames_check(o->path, first) != EXIT_OK || plots_check(o->path, first) != EXIT_OK) {
+  if (run_frames_check(o->path, first) != EXIT_OK || cli_plots_check(o->path, first) != EXIT_OK) {
     run_progress_error(prog, NULL, "the scene asks for a part this build does not have");
     return EXIT_BADINPUT;
   }
@@ -707,7 +639,7 @@ int cmd_run(int argc, char **argv)
     return EXIT_BADINPUT;
   }
   int load_code;
-  bristle_scene *scene = cli_load_scene_reporting(o.path, &load_code, log_scene_error, &prog);
+  bristle_scene *scene = cli_load_scene_reporting(o.path, &load_code, log_error, &prog);
   size_t total = scene ? bristle_scene_case_count(scene) : 0;
   case_result *cases = scene ? calloc(total, sizeof *cases) : NULL;
   bristle_case first; /* [render] and [plot] are never swept: case 0 speaks for all */
