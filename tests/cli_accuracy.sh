@@ -9,36 +9,9 @@
 # Every check runs and reports; the script fails (exit 1) when any check failed.
 set -euo pipefail
 
-BIN=${1:?usage: cli_accuracy.sh BRISTLE_BINARY SOURCE_DIR}
-SRC=${2:?usage: cli_accuracy.sh BRISTLE_BINARY SOURCE_DIR}
-BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
-SRC="$(cd "$SRC" && pwd)"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP"
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-checks=0
-failures=0
-pass() { checks=$((checks + 1)); }
-fail() {
-  checks=$((checks + 1))
-  failures=$((failures + 1))
-  echo "FAIL: $*" >&2
-}
-run_bristle() { # run_bristle NAME ARGS...: NAME.out / NAME.err, RC
-  local name=$1
-  shift
-  LAST="bristle $*"
-  RC=0
-  "$BIN" "$@" >"$name.out" 2>"$name.err" || RC=$?
-}
-show_output() {
-  sed 's/^/    stdout: /' "$1.out" >&2
-  sed 's/^/    stderr: /' "$1.err" >&2
-}
-expect_rc() { # expect_rc NAME CODE
-  if [[ $RC == "$2" ]]; then pass; else fail "'$LAST': exit code $RC, expected $2"; show_output "$1"; fi
-}
 # csv_check FILE WHAT AWK-CONDITION: the condition (columns by name: v("error")) holds on every row
 csv_check() {
   local f=$1 what=$2 cond=$3 msg
@@ -198,8 +171,4 @@ EOF
 run_bristle z accuracy zero.scene --quick -o z
 expect_rc z 2
 
-if ((failures)); then
-  echo "cli_accuracy: $failures of $checks checks FAILED" >&2
-  exit 1
-fi
-echo "cli_accuracy: all $checks checks passed"
+finish --all-passed

@@ -7,57 +7,14 @@
 #   bash tests/cli_debug.sh BRISTLE_BINARY SOURCE_DIR        (ctest runs it so)
 set -euo pipefail
 
-BIN=${1:?usage: cli_debug.sh BRISTLE_BINARY SOURCE_DIR}
-SRC=${2:?usage: cli_debug.sh BRISTLE_BINARY SOURCE_DIR}
-BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
-SRC="$(cd "$SRC" && pwd)"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP"
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-checks=0
-failures=0
-pass() { checks=$((checks + 1)); }
-fail() {
-  checks=$((checks + 1))
-  failures=$((failures + 1))
-  echo "FAIL: $*" >&2
-}
-run_bristle() { # run_bristle NAME ARGS...: NAME.out / NAME.err, RC
-  local name=$1
-  shift
-  LAST="bristle $*"
-  RC=0
-  "$BIN" "$@" >"$name.out" 2>"$name.err" || RC=$?
-}
-show_output() {
-  sed 's/^/    stdout: /' "$1.out" >&2
-  sed 's/^/    stderr: /' "$1.err" >&2
-}
-expect_rc() {
-  if [[ $RC == "$2" ]]; then pass; else fail "'$LAST': exit code $RC, expected $2"; show_output "$1"; fi
-}
-expect_err() {
-  if grep -Eq -- "$2" "$1.err"; then pass; else fail "'$LAST': stderr does not match /$2/"; show_output "$1"; fi
-}
-magic() {
-  local want=$2 got
-  got=$(head -c $((${#want} / 2)) "$1" 2>/dev/null | od -An -tx1 | tr -d ' \n')
-  if [[ $got == "$want" ]]; then pass; else fail "$1: starts with '$got', expected '$want'"; fi
-}
-png_size() {
-  local got
-  got=$(od -An -tu1 -j16 -N8 "$1" | awk '{ printf "%d %d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8 }')
-  if [[ $got == "$2 $3" ]]; then pass; else fail "$1: PNG is $got px, expected $2 $3"; fi
-}
 csv_col() { # csv_col FILE NAME: the column's values (data rows)
   awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next } c { print $c }' "$1"
 }
 
-HAVE_PLOT=1
-# captured first: under pipefail the exit code of plot would hide grep's answer
-plot_probe=$("$BIN" plot "$TMP" --kind loop 2>&1 || true)
-[[ $plot_probe == *"built without plots"* ]] && HAVE_PLOT=0
+probe_plot
 
 # ---- increment 10 of the default scene: the stick trial fails, the event is located, slip
 run_bristle d10 debug "$SRC/scenes/default.scene" --step 10 -o d10
@@ -123,20 +80,7 @@ expect_rc noscene 2
 [[ ! -e debug ]] && pass || fail "a failed debug created ./debug"
 
 # ---- a run whose solve fails writes the bundle for the failing increment
-cat >noconv.scene <<'EOF2'
-units = inch-pound
-[bristle]
-length = 0.286
-inertia = 3.0171e-12
-[edge]
-type = straight
-lbar = 0.93
-lay_angle = 45
-[load]
-loads = 1e-8, 2e-8, 3e-8, 1.0
-[solver]
-max_iterations = 1
-EOF2
+noconv_scene noconv.scene
 run_bristle nc run noconv.scene -o nc
 expect_rc nc 3
 expect_err nc "case case: increment 4 failed; debug bundle: nc/case/debug"
@@ -164,5 +108,4 @@ grep -q "debug SCENE --step K" help.out && pass || fail "bristle --help does not
 run_bristle dhelp debug --help
 expect_rc dhelp 0
 
-echo "cli_debug: $checks checks, $failures failed"
-[[ $failures == 0 ]]
+finish

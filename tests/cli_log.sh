@@ -15,36 +15,10 @@
 #   bash tests/cli_log.sh BRISTLE_BINARY SOURCE_DIR        (ctest runs it so)
 set -euo pipefail
 
-BIN=${1:?usage: cli_log.sh BRISTLE_BINARY SOURCE_DIR}
-SRC=${2:?usage: cli_log.sh BRISTLE_BINARY SOURCE_DIR}
-BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
-SRC="$(cd "$SRC" && pwd)"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP"
-
-checks=0
-failures=0
-pass() { checks=$((checks + 1)); }
-fail() {
-  checks=$((checks + 1))
-  failures=$((failures + 1))
-  echo "FAIL: $*" >&2
-}
-run_bristle() { # run_bristle NAME ARGS...: NAME.out / NAME.err, RC
-  local name=$1
-  shift
-  LAST="bristle $*"
-  RC=0
-  "$BIN" "$@" >"$name.out" 2>"$name.err" || RC=$?
-}
-expect_rc() {
-  if [[ $RC == "$2" ]]; then pass; else fail "'$LAST': exit code $RC, expected $2"; sed 's/^/    stderr: /' "$1.err" >&2; fi
-}
-PY=
-if [[ -z ${BRISTLE_TEST_NO_PYTHON:-} ]] && command -v python3 >/dev/null 2>&1; then
-  PY=$(python3 -c 'import json, sys; print(sys.executable)' 2>/dev/null) || PY=
-fi
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+SHOW_STDOUT=0 # a failed expect_rc shows stderr only
+find_python json
 
 # check_log FILE EXIT [frames] [serial]: every line JSON, the sequence right, run_end's
 # exit = EXIT; serial: the run had --jobs 1, so cases follow one another strictly
@@ -137,20 +111,7 @@ n=$(grep -c '"event":"increment"' big.jsonl)
 if ((n >= 1 && n < 1000)); then pass; else fail "big: $n increment events for 10001 increments (throttled to 10/s)"; fi
 
 # ---- a failing case: error event, case_end failed, exit 3 -------------------------------------
-cat >noconv.scene <<'SCENE'
-units = inch-pound
-[bristle]
-length = 0.286
-inertia = 3.0171e-12
-[edge]
-type = straight
-lbar = 0.93
-lay_angle = 45
-[load]
-loads = 1e-8, 2e-8, 3e-8, 1.0
-[solver]
-max_iterations = 1
-SCENE
+noconv_scene noconv.scene
 run_bristle nc run noconv.scene -o nc --log-json nc.jsonl --quiet
 expect_rc nc 3
 check_log nc.jsonl 3
@@ -195,6 +156,4 @@ else
   echo "cli_log: script(1) (util-linux) is not available: the terminal progress bar is not checked"
 fi
 
-echo "cli_log: $checks checks, $failures failed"
-((failures)) && exit 1
-exit 0
+finish

@@ -13,53 +13,10 @@
 # the script then checks only that and passes.
 set -euo pipefail
 
-BIN=${1:?usage: cli_plot.sh BRISTLE_BINARY SOURCE_DIR}
-SRC=${2:?usage: cli_plot.sh BRISTLE_BINARY SOURCE_DIR}
-BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
-SRC="$(cd "$SRC" && pwd)"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP"
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-checks=0
-failures=0
-pass() { checks=$((checks + 1)); }
-fail() {
-  checks=$((checks + 1))
-  failures=$((failures + 1))
-  echo "FAIL: $*" >&2
-}
-run_bristle() { # run_bristle NAME ARGS...: NAME.out / NAME.err, RC
-  local name=$1
-  shift
-  LAST="bristle $*"
-  RC=0
-  "$BIN" "$@" >"$name.out" 2>"$name.err" || RC=$?
-}
-show_output() {
-  sed 's/^/    stdout: /' "$1.out" >&2
-  sed 's/^/    stderr: /' "$1.err" >&2
-}
-expect_rc() { # expect_rc NAME CODE
-  if [[ $RC == "$2" ]]; then pass; else fail "'$LAST': exit code $RC, expected $2"; show_output "$1"; fi
-}
-expect_err() { # expect_err NAME REGEX: stderr matches
-  if grep -Eq -- "$2" "$1.err"; then pass; else fail "'$LAST': stderr does not match /$2/"; show_output "$1"; fi
-}
-magic() { # magic FILE HEX...: the first bytes
-  local want=$2 got
-  got=$(head -c $((${#want} / 2)) "$1" 2>/dev/null | od -An -tx1 | tr -d ' \n')
-  if [[ $got == "$want" ]]; then pass; else fail "$1: starts with '$got', expected '$want'"; fi
-}
-png_size() { # png_size FILE W H: the IHDR width and height
-  local got
-  got=$(od -An -tu1 -j16 -N8 "$1" | awk '{ printf "%d %d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8 }')
-  if [[ $got == "$2 $3" ]]; then pass; else fail "$1: PNG is $got px, expected $2 $3"; fi
-}
-PY=
-if command -v python3 >/dev/null 2>&1; then
-  PY=$(python3 -c 'import sys; print(sys.executable)' 2>/dev/null) || PY=
-fi
+find_python --always # (this script has never followed BRISTLE_TEST_NO_PYTHON)
 svg_ok() { # svg_ok FILE: parses as XML with an <svg> root (python3 when available)
   if [[ -n $PY ]]; then
     if "$PY" -c 'import sys, xml.etree.ElementTree as E; r = E.parse(sys.argv[1]).getroot(); sys.exit(0 if r.tag.endswith("svg") else 1)' "$1" 2>/dev/null; then
@@ -304,5 +261,4 @@ grep -q "plot RUN_DIR" help.out && pass || fail "bristle --help does not list pl
 run_bristle plothelp plot --help
 expect_rc plothelp 0
 
-echo "cli_plot: $checks checks, $failures failed"
-[[ $failures == 0 ]]
+finish

@@ -9,49 +9,18 @@
 # Every check runs and reports; the script fails (exit 1) when any check failed.
 set -euo pipefail
 
-BIN=${1:?usage: cli_run.sh BRISTLE_BINARY SOURCE_DIR}
-SRC=${2:?usage: cli_run.sh BRISTLE_BINARY SOURCE_DIR}
-BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
-SRC="$(cd "$SRC" && pwd)"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP"
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 COLUMNS_REQUIRED="step phase P Pbar F_N f xi dxi s1 tip_x tip_y tip_z state iterations residual"
 NUMERIC="step P Pbar F_N f xi dxi s1 tip_x tip_y tip_z iterations residual"
 
-checks=0
-failures=0
-pass() { checks=$((checks + 1)); }
-fail() {
-  checks=$((checks + 1))
-  failures=$((failures + 1))
-  echo "FAIL: $*" >&2
-}
-# run_bristle NAME ARGS...: NAME.out / NAME.err, RC
-run_bristle() {
-  local name=$1
-  shift
-  LAST="bristle $*"
-  RC=0
-  "$BIN" "$@" >"$name.out" 2>"$name.err" || RC=$?
-}
-show_output() {
-  sed 's/^/    stdout: /' "$1.out" >&2
-  sed 's/^/    stderr: /' "$1.err" >&2
-}
-expect_rc() { # expect_rc NAME CODE
-  if [[ $RC == "$2" ]]; then pass; else fail "'$LAST': exit code $RC, expected $2"; show_output "$1"; fi
-}
 # scene_value FILE KEY: the first 'KEY = value' of a scene (comments stripped)
 scene_value() {
   sed -n "s/^[[:space:]]*$2[[:space:]]*=[[:space:]]*\([^;#[:space:]]*\).*/\1/p" "$1" | head -n1
 }
 
-# python3 (resolved once: a pyenv shim costs 0.3 s a call), else a grep fallback
-PY=
-if [[ -z ${BRISTLE_TEST_NO_PYTHON:-} ]] && command -v python3 >/dev/null 2>&1; then
-  PY=$(python3 -c 'import json, math, sys; print(sys.executable)' 2>/dev/null) || PY=
-fi
+# python3, else a grep fallback
+find_python json math
 
 # json_file FILE: strict JSON (no NaN/Infinity), one value. Writes ./cases.txt (outside
 # every output directory): one line per element of the top-level "cases" array,
@@ -259,23 +228,8 @@ done <cases.txt
 no_nonfinite sweep
 
 # ---- a solve that does not converge: exit 3, the load and residual named, converged steps kept
-# One Newton iteration per solve: the first three tiny increments converge in one
-# iteration from the previous state; the jump to 1 lb (Pbar ~ 900) cannot, even split
-# into 2^12 parts.
-cat >noconv.scene <<'EOF'
-units = inch-pound
-[bristle]
-length = 0.286
-inertia = 3.0171e-12
-[edge]
-type = straight
-lbar = 0.93
-lay_angle = 45
-[load]
-loads = 1e-8, 2e-8, 3e-8, 1.0
-[solver]
-max_iterations = 1
-EOF
+# (noconv_scene in lib.sh: one Newton iteration per solve, increment 4 jumps to 1 lb)
+noconv_scene noconv.scene
 run_bristle nc run noconv.scene -o nc
 expect_rc nc 3
 if grep -Eq '(P|Pbar|load)[^,;]*[0-9]' nc.err && grep -qi 'residual' nc.err; then
@@ -310,8 +264,4 @@ csv_ok nc1/case/steps.csv 1 || true
 json_file nc1/summary.json
 no_nonfinite nc1
 
-if ((failures)); then
-  echo "cli_run: $failures of $checks checks FAILED" >&2
-  exit 1
-fi
-echo "cli_run: all $checks checks passed"
+finish --all-passed

@@ -14,32 +14,9 @@
 #   bash tests/cli_scale.sh BRISTLE_BINARY SOURCE_DIR        (ctest runs it so)
 set -euo pipefail
 
-BIN=${1:?usage: cli_scale.sh BRISTLE_BINARY SOURCE_DIR}
-SRC=${2:?usage: cli_scale.sh BRISTLE_BINARY SOURCE_DIR}
-BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
-SRC="$(cd "$SRC" && pwd)"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP"
-
-checks=0
-failures=0
-pass() { checks=$((checks + 1)); }
-fail() {
-  checks=$((checks + 1))
-  failures=$((failures + 1))
-  echo "FAIL: $*" >&2
-}
-run_bristle() { # run_bristle NAME ARGS...: NAME.out / NAME.err, RC
-  local name=$1
-  shift
-  LAST="bristle $*"
-  RC=0
-  "$BIN" "$@" >"$name.out" 2>"$name.err" || RC=$?
-}
-expect_rc() {
-  if [[ $RC == "$2" ]]; then pass; else fail "'$LAST': exit code $RC, expected $2"; sed 's/^/    stderr: /' "$1.err" >&2; fi
-}
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+SHOW_STDOUT=0 # a failed expect_rc shows stderr only
 
 # same_run A B: the same cases with the same numbers; time_s (the last column of
 # steps.csv, a member of each case in summary.json) and merged_from aside
@@ -137,9 +114,7 @@ example() { # the sh block after <!-- scaling-example:NAME -->
     code && /^```$/ { exit }
     code { print }' "$SRC/docs/scaling.md"
 }
-HAVE_PLOT=1
-plot_probe=$("$BIN" plot . --kind loop 2>&1 || true)
-[[ $plot_probe == *"built without plots"* ]] && HAVE_PLOT=0
+probe_plot
 mkdir -p ex && cd ex
 ln -s "$SRC/scenes" scenes
 "$BIN" run scenes/sweep/design-study.scene -o whole --quiet
@@ -174,5 +149,4 @@ else
 fi
 cd ..
 
-echo "cli_scale: $checks checks, $failures failed"
-((failures == 0))
+finish

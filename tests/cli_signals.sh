@@ -6,26 +6,10 @@
 #   bash tests/cli_signals.sh BRISTLE_BINARY SOURCE_DIR        (ctest runs it so)
 set -euo pipefail
 
-BIN=${1:?usage: cli_signals.sh BRISTLE_BINARY SOURCE_DIR}
-SRC=${2:?usage: cli_signals.sh BRISTLE_BINARY SOURCE_DIR}
-BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
-SRC="$(cd "$SRC" && pwd)"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP"
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-checks=0
-failures=0
-pass() { checks=$((checks + 1)); }
-fail() {
-  checks=$((checks + 1))
-  failures=$((failures + 1))
-  echo "FAIL: $*" >&2
-}
-PY=
-if command -v python3 >/dev/null 2>&1; then
-  PY=$(python3 -c 'import json, sys; print(sys.executable)' 2>/dev/null) || PY=
-fi
+find_python --always json # (this script has never followed BRISTLE_TEST_NO_PYTHON)
 
 # the stress scene with the largest load path the scene format allows: 200001 increments,
 # ~20 s (far more under the sanitizers), so the signal always lands inside the cycle
@@ -97,6 +81,4 @@ RC=0
 "$BIN" run long.scene -o prev --quiet >prev.out 2>prev.err || RC=$?
 if [[ $RC == 2 ]] && grep -q "prev exists" prev.err; then pass; else fail "re-run into prev without --force: exit $RC"; fi
 
-echo "cli_signals: $checks checks, $failures failed"
-((failures)) && exit 1
-exit 0
+finish

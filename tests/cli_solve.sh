@@ -8,48 +8,19 @@
 # Every check runs and reports; the script fails (exit 1) when any check failed.
 set -euo pipefail
 
-BIN=${1:?usage: cli_solve.sh BRISTLE_BINARY SOURCE_DIR}
-SRC=${2:?usage: cli_solve.sh BRISTLE_BINARY SOURCE_DIR}
-BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
-SRC="$(cd "$SRC" && pwd)"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP"
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 FIG6="$SRC/scenes/paper/fig6.scene"
 FIG8="$SRC/scenes/paper/fig8.scene"
 L=0.286                    # in, both paper scenes
 EI=$(awk 'BEGIN { printf "%.17g", 30e6 * 3.0171e-12 }')   # lb in^2
 KEYS="P Pbar tip_x tip_y tip_z s1 F_N f xi dxi residual iterations balance_error"
 
-checks=0
-failures=0
-pass() { checks=$((checks + 1)); }
-fail() {
-  checks=$((checks + 1))
-  failures=$((failures + 1))
-  echo "FAIL: $*" >&2
-}
-show_output() {
-  sed 's/^/    stdout: /' "$1.out" >&2
-  sed 's/^/    stderr: /' "$1.err" >&2
-}
 # solve NAME ARGS...: runs `bristle solve ARGS`, NAME.out / NAME.err, RC
-solve() {
-  local name=$1
-  shift
-  LAST="bristle solve $*"
-  RC=0
-  "$BIN" solve "$@" >"$name.out" 2>"$name.err" || RC=$?
-}
-expect_rc() { # expect_rc NAME CODE
-  if [[ $RC == "$2" ]]; then pass; else fail "'$LAST': exit code $RC, expected $2"; show_output "$1"; fi
-}
+solve() { run_bristle "$1" solve "${@:2}"; }
 
-# python3 (resolved once: a pyenv shim costs 0.3 s a call), else a grep fallback
-PY=
-if [[ -z ${BRISTLE_TEST_NO_PYTHON:-} ]] && command -v python3 >/dev/null 2>&1; then
-  PY=$(python3 -c 'import json, math, sys; print(sys.executable)' 2>/dev/null) || PY=
-fi
+# python3, else a grep fallback
+find_python json math
 
 # json_ok NAME: NAME.out is exactly one JSON object, strict (no NaN/Infinity), with every
 # key of $KEYS a finite number at the top level. Writes NAME.kv ("key value" per line,
@@ -298,8 +269,4 @@ for scene in "$FIG8" "$FIG6"; do
   esac
 done
 
-if ((failures)); then
-  echo "cli_solve: $failures of $checks checks FAILED" >&2
-  exit 1
-fi
-echo "cli_solve: all $checks checks passed"
+finish --all-passed
