@@ -14,37 +14,11 @@
 #   bash tests/cli_outputs.sh BRISTLE_BINARY SOURCE_DIR        (ctest runs it so)
 set -euo pipefail
 
-BIN=${1:?usage: cli_outputs.sh BRISTLE_BINARY SOURCE_DIR}
-SRC=${2:?usage: cli_outputs.sh BRISTLE_BINARY SOURCE_DIR}
-BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
-SRC="$(cd "$SRC" && pwd)"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP"
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+SHOW_STDOUT=0 # a failure shows stderr only
 DEFAULT="$SRC/scenes/default.scene"
 
-checks=0
-failures=0
-pass() { checks=$((checks + 1)); }
-fail() {
-  checks=$((checks + 1))
-  failures=$((failures + 1))
-  echo "FAIL: $*" >&2
-}
-run_bristle() { # run_bristle NAME ARGS...: NAME.out / NAME.err, RC
-  local name=$1
-  shift
-  LAST="bristle $*"
-  RC=0
-  "$BIN" "$@" >"$name.out" 2>"$name.err" || RC=$?
-}
-show_output() { sed 's/^/    stderr: /' "$1.err" >&2; }
-expect_rc() {
-  if [[ $RC == "$2" ]]; then pass; else fail "'$LAST': exit code $RC, expected $2"; show_output "$1"; fi
-}
-expect_err() {
-  if grep -qF -- "$2" "$1.err"; then pass; else fail "'$LAST': stderr lacks \"$2\""; show_output "$1"; fi
-}
 no_temporaries() { # no_temporaries DIR...: no OUT.tmp-* / OUT.old-* / *.tmp anywhere below
   local left
   left=$(find "$@" -name '*.tmp-*' -o -name '*.old-*' -o -name '*.tmp' -o -name '*.tmp.*' 2>/dev/null | head -5)
@@ -65,8 +39,8 @@ echo keep >fresh/mine.txt
 before=$(cd fresh && find . -type f -exec md5sum {} + | sort)
 run_bristle again run "$DEFAULT" -o fresh --quiet
 expect_rc again 2
-expect_err again "output directory fresh exists"
-expect_err again "--force"
+expect_err_text again "output directory fresh exists"
+expect_err_text again "--force"
 after=$(cd fresh && find . -type f -exec md5sum {} + | sort)
 if [[ $before == "$after" ]]; then pass; else fail "a refused run changed fresh/"; fi
 no_temporaries .
@@ -95,12 +69,12 @@ if [[ -s empty/summary.json ]]; then pass; else fail "an empty existing director
 echo data >afile
 run_bristle afile run "$DEFAULT" -o afile --quiet --force
 expect_rc afile 2
-expect_err afile "afile"
+expect_err_text afile "afile"
 if [[ $(cat afile) == data ]]; then pass; else fail "--force replaced a regular file"; fi
 # a file in the way of the parent
 run_bristle parent run "$DEFAULT" -o afile/sub/out --quiet
 expect_rc parent 2
-expect_err parent "afile"
+expect_err_text parent "afile"
 no_temporaries .
 
 # ---- a bad scene: nothing is created ------------------------------------------------------------
@@ -118,8 +92,8 @@ if unshare -rm true 2>/dev/null; then
     "$BIN" "$DEFAULT" >ro.out 2>ro.err || RC=$?
   LAST="bristle run -o mnt/out (read-only tmpfs)"
   expect_rc ro 2
-  expect_err ro "mnt/out"
-  expect_err ro "Read-only file system"
+  expect_err_text ro "mnt/out"
+  expect_err_text ro "Read-only file system"
   # full disk: 64 KiB hold the temporary directory but not the steps of a 10000-increment
   # cycle; the message names the file, and nothing is left on the file system
   RC=0
@@ -127,8 +101,8 @@ if unshare -rm true 2>/dev/null; then
     "$BIN" "$SRC/scenes/stress/increments-10000.scene" >full.out 2>full.err || RC=$?
   LAST="bristle run -o mnt/out (full 64k tmpfs)"
   expect_rc full 2
-  expect_err full "No space left on device"
-  expect_err full "mnt/out/case/steps.csv"
+  expect_err_text full "No space left on device"
+  expect_err_text full "mnt/out/case/steps.csv"
   if [[ -f mnt.left && ! -s mnt.left ]]; then pass; else fail "full disk: left on the file system: $(cat mnt.left 2>/dev/null)"; fi
 else
   echo "cli_outputs: unshare -rm is not allowed here: the read-only and full-disk checks are skipped"
@@ -144,20 +118,7 @@ for want in "0 ok" "2 bad input" "3 a solve did not converge" "4 render/plot fai
   if [[ $readme_codes == *"$want"* ]]; then pass; else fail "README's exit codes lack '$want'"; fi
 done
 # 0: a good run (above); 2: bad input (above); 3: a solve that does not converge
-cat >noconv.scene <<'SCENE'
-units = inch-pound
-[bristle]
-length = 0.286
-inertia = 3.0171e-12
-[edge]
-type = straight
-lbar = 0.93
-lay_angle = 45
-[load]
-loads = 1e-8, 2e-8, 3e-8, 1.0
-[solver]
-max_iterations = 1
-SCENE
+noconv_scene noconv.scene
 run_bristle nc run noconv.scene -o nc --quiet
 expect_rc nc 3
 if [[ -s nc/summary.json ]]; then pass; else fail "exit 3: the converged steps were not written"; fi
@@ -188,6 +149,4 @@ LAST="bristle run long.scene, SIGINT"
 expect_rc long 130
 no_temporaries .
 
-echo "cli_outputs: $checks checks, $failures failed"
-((failures)) && exit 1
-exit 0
+finish

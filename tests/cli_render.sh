@@ -12,53 +12,12 @@
 # Every check runs and reports; the script fails (exit 1) when any check failed.
 set -euo pipefail
 
-BIN=${1:?usage: cli_render.sh BRISTLE_BINARY SOURCE_DIR}
-SRC=${2:?usage: cli_render.sh BRISTLE_BINARY SOURCE_DIR}
-BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
-SRC="$(cd "$SRC" && pwd)"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP"
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-checks=0
-failures=0
-pass() { checks=$((checks + 1)); }
-fail() {
-  checks=$((checks + 1))
-  failures=$((failures + 1))
-  echo "FAIL: $*" >&2
-}
-# run_bristle NAME ARGS...: NAME.out / NAME.err, RC
-run_bristle() {
-  local name=$1
-  shift
-  LAST="bristle $*"
-  RC=0
-  "$BIN" "$@" >"$name.out" 2>"$name.err" || RC=$?
-}
-# run_env NAME VAR=VALUE... -- ARGS...: run_bristle with an environment
-run_env() {
-  local name=$1
-  shift
-  local vars=()
-  while [[ $1 != -- ]]; do vars+=("$1"); shift; done
-  shift
-  LAST="${vars[*]} bristle $*"
-  RC=0
-  env "${vars[@]}" "$BIN" "$@" >"$name.out" 2>"$name.err" || RC=$?
-}
-show_output() {
-  sed 's/^/    stdout: /' "$1.out" >&2
-  sed 's/^/    stderr: /' "$1.err" >&2
-}
-expect_rc() { # expect_rc NAME CODE
-  if [[ $RC == "$2" ]]; then pass; else fail "'$LAST': exit code $RC, expected $2"; show_output "$1"; fi
-}
-expect_err() { # expect_err NAME FIXED-TEXT: stderr contains the text
-  if grep -qF -- "$2" "$1.err"; then pass; else fail "'$LAST': stderr lacks \"$2\""; show_output "$1"; fi
-}
-# png_size FILE: "WIDTH HEIGHT" from the IHDR chunk, or "bad" when FILE is not a PNG
-png_size() {
+# png_dims FILE: "WIDTH HEIGHT" from the IHDR chunk, or "bad" when FILE is not a PNG (a
+# getter, unlike lib.sh's check png_size: the frames are compared with it, signature and all)
+png_dims() {
   local sig ihdr b
   sig=$(od -An -tu1 -N8 "$1" | tr -s ' ' | sed 's/^ //; s/ $//')
   ihdr=$(od -An -c -j12 -N4 "$1" | tr -d ' ')
@@ -87,7 +46,7 @@ frames_ok() {
       bad=1
       continue
     fi
-    size=$(png_size "$f")
+    size=$(png_dims "$f")
     if [[ $size != "$w $h" ]]; then
       fail "$f: PNG size '$size', expected '$w $h'"
       bad=1
@@ -111,7 +70,7 @@ SCENE="$SRC/scenes/render/default-frames.scene"
 run_bristle def run "$SCENE" -o out
 if grep -q 'this build has no renderer' def.err; then
   expect_rc def 2
-  expect_err def "default-frames.scene:"
+  expect_err_text def "default-frames.scene:"
   if [[ ! -d out/case/frames ]]; then pass; else fail "no renderer, yet out/case/frames exists"; fi
   echo "cli_render: this build has no renderer: checked that it says so ($checks checks); the rest skipped"
   ((failures)) && exit 1
@@ -126,7 +85,7 @@ want=$((n_inc / every + 1))
 ((n_inc % every)) && want=$((want + 1)) # the last increment is always drawn
 frames_ok out/case/frames "$want" 320 240 || true
 if [[ -s out/case/steps.csv && -s out/summary.json ]]; then pass; else fail "the CSV/summary outputs are missing next to the frames"; fi
-expect_err def "frames 320x240"
+expect_err_text def "frames 320x240"
 # every frame differs from every other (the fiber moves, the text changes)
 nuniq=$(md5sum out/case/frames/frame_*.png | cut -d' ' -f1 | sort -u | wc -l)
 if [[ $nuniq == "$want" ]]; then pass; else fail "only $nuniq distinct frames of $want"; fi
@@ -141,12 +100,12 @@ if [[ ! -s def2.err ]]; then pass; else fail "'$LAST' wrote to stderr"; show_out
 run_bristle plain run "$SRC/scenes/default.scene" -o plain
 expect_rc plain 0
 if [[ -s plain/case/steps.csv && ! -e plain/case/frames ]]; then pass; else fail "default.scene: frames directory created (or no steps.csv)"; fi
-expect_err plain "frames: none (the scene has no [render] section)"
+expect_err_text plain "frames: none (the scene has no [render] section)"
 scene_with_render off.scene "enabled = false" "width = 320" "height = 240"
 run_bristle off run off.scene -o off
 expect_rc off 0
 if [[ ! -e off/case/frames ]]; then pass; else fail "enabled = false: frames directory created"; fi
-expect_err off "frames: none ([render] enabled = false)"
+expect_err_text off "frames: none ([render] enabled = false)"
 
 # ---- frames = N: N frames over the traced path; a re-run drops the old frames ---------------
 scene_with_render fixed.scene "width = 200" "height = 120" "frames = 7" "camera = top" "draw_text = no"
@@ -175,28 +134,28 @@ scene_with_render bad.scene "width = 10" "camera = diagonal" "eye = 1, 2, 3" "fp
 base=$(grep -n '^\[render\]' bad.scene | cut -d: -f1)
 run_bristle bad run bad.scene -o bad
 expect_rc bad 2
-expect_err bad "bad.scene:$((base + 1)): [render] key 'width': expected one integer (16 <= width <= 8192), found '10'"
-expect_err bad "bad.scene:$((base + 2)): [render] key 'camera': expected one of iso, top, side, along-edge, custom, found 'diagonal'"
-expect_err bad "bad.scene:$((base + 4)): [render] key 'fps': expected"
-expect_err bad "bad.scene:$((base + 5)): [render] key 'video': expected one of none, mp4, gif, both, found 'webm'"
+expect_err_text bad "bad.scene:$((base + 1)): [render] key 'width': expected one integer (16 <= width <= 8192), found '10'"
+expect_err_text bad "bad.scene:$((base + 2)): [render] key 'camera': expected one of iso, top, side, along-edge, custom, found 'diagonal'"
+expect_err_text bad "bad.scene:$((base + 4)): [render] key 'fps': expected"
+expect_err_text bad "bad.scene:$((base + 5)): [render] key 'video': expected one of none, mp4, gif, both, found 'webm'"
 if [[ ! -e bad ]]; then pass; else fail "'$LAST': wrote outputs for a bad scene"; fi
 scene_with_render bad2.scene "camera = top" "eye = 1, 0, 0" "every = 2" "frames = 5" "width = 320, 640"
 run_bristle bad2 check bad2.scene
 expect_rc bad2 2
-expect_err bad2 "bad2.scene:$((base + 2)): [render] key 'eye': expected only for camera = custom (this scene has camera = top)"
-expect_err bad2 "bad2.scene:$((base + 4)): [render] key 'frames': expected either every or frames, not both ('every' is at line $((base + 3)))"
-expect_err bad2 "bad2.scene:$((base + 5)): [render] key 'width': expected one integer (16 <= width <= 8192), found '320, 640'"
+expect_err_text bad2 "bad2.scene:$((base + 2)): [render] key 'eye': expected only for camera = custom (this scene has camera = top)"
+expect_err_text bad2 "bad2.scene:$((base + 4)): [render] key 'frames': expected either every or frames, not both ('every' is at line $((base + 3)))"
+expect_err_text bad2 "bad2.scene:$((base + 5)): [render] key 'width': expected one integer (16 <= width <= 8192), found '320, 640'"
 # an unknown GL backend in the environment: bad input, named
 run_env envbad BRISTLE_GL_BACKEND=vulkan -- run "$SCENE" -o envbad --quiet
 expect_rc envbad 2
-expect_err envbad "BRISTLE_GL_BACKEND=vulkan"
+expect_err_text envbad "BRISTLE_GL_BACKEND=vulkan"
 
 # ---- video without ffmpeg on PATH: one line, exit 0, the frames kept ---------------------------
 mkdir -p nobin
 scene_with_render video.scene "width = 64" "height = 48" "every = 10" "video = mp4"
 run_env noff PATH="$TMP/nobin" -- run video.scene -o noff
 expect_rc noff 0
-expect_err noff "no video"
+expect_err_text noff "no video"
 if [[ $(grep -c 'no video' noff.err) == 1 ]]; then pass; else fail "'no video' said more than once"; show_output noff; fi
 frames_ok noff/case/frames 5 64 48 || true
 if [[ ! -e noff/case/cycle.mp4 ]]; then pass; else fail "cycle.mp4 written without ffmpeg"; fi
@@ -219,8 +178,8 @@ chmod +x badbin/ffmpeg
 scene_with_render ro.scene "width = 64" "height = 48" "every = 10" "video = mp4"
 run_env ro PATH="$TMP/badbin:$PATH" -- run ro.scene -o ro
 expect_rc ro 4
-expect_err ro "video failed"
-if [[ $(png_size ro/case/frames/frame_00001.png) == "64 48" ]]; then pass; else fail "frame 1 before the failure is not a valid 64x48 PNG"; fi
+expect_err_text ro "video failed"
+if [[ $(png_dims ro/case/frames/frame_00001.png) == "64 48" ]]; then pass; else fail "frame 1 before the failure is not a valid 64x48 PNG"; fi
 if [[ -s ro/case/steps.csv && -s ro/summary.json ]]; then pass; else fail "a render failure lost the CSV/summary outputs"; fi
 
 # ---- a GL error while rendering: exit 4 naming the GL call, the frames before it stay ----
@@ -228,15 +187,15 @@ if [[ -s ro/case/steps.csv && -s ro/summary.json ]]; then pass; else fail "a ren
 scene_with_render glerr.scene "width = 64" "height = 48" "every = 5"
 run_env glerr BRISTLE_RENDER_FAULT=3 -- run glerr.scene -o glerr
 expect_rc glerr 4
-expect_err glerr "glBlitFramebuffer"
-if [[ $(png_size glerr/case/frames/frame_00002.png) == "64 48" ]]; then pass; else fail "frame 2 before the GL error is not a valid 64x48 PNG"; fi
+expect_err_text glerr "glBlitFramebuffer"
+if [[ $(png_dims glerr/case/frames/frame_00002.png) == "64 48" ]]; then pass; else fail "frame 2 before the GL error is not a valid 64x48 PNG"; fi
 
 # ---- panel = loop: composite frames, the loop panel (round(1.25 x 240) = 300 px) right of
 # the 320x240 view, same count and numbering; the panel changes between frames
 scene_with_render panel.scene "width = 320" "height = 240" "every = 10" "panel = loop"
 run_bristle panel run panel.scene -o panel
 expect_rc panel 0
-expect_err panel "+ loop panel 300x240"
+expect_err_text panel "+ loop panel 300x240"
 if frames_ok panel/case/frames 5 620 240; then
   if cmp -s panel/case/frames/frame_00002.png panel/case/frames/frame_00003.png; then
     fail "composite frames 2 and 3 are identical"
@@ -249,8 +208,4 @@ run_bristle nopanel run nopanel.scene -o nopanel --quiet
 expect_rc nopanel 0
 frames_ok nopanel/case/frames 5 320 240 || true
 
-if ((failures)); then
-  echo "cli_render: $failures of $checks checks FAILED" >&2
-  exit 1
-fi
-echo "cli_render: all $checks checks passed"
+finish --all-passed
