@@ -7,22 +7,12 @@
 # Every check runs and reports; the script fails (exit 1) when any check failed.
 set -euo pipefail
 
-BIN=${1:?usage: cli_errors.sh BRISTLE_BINARY SOURCE_DIR}
-SRC=${2:?usage: cli_errors.sh BRISTLE_BINARY SOURCE_DIR}
-BIN="$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")"
-SRC="$(cd "$SRC" && pwd)"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP"
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-checks=0
-failures=0
-pass() { checks=$((checks + 1)); }
-fail() {
-  checks=$((checks + 1))
-  failures=$((failures + 1))
-  echo "FAIL: $*" >&2
-}
+# Local run / show_output / expect_rc, unlike lib.sh's: every command here (not only bristle:
+# "$BIN" with its full path, as the messages show it) writes out.txt / err.txt, and
+# expect_rc takes the CODE only; expect_line and the others below read those files too.
 show_output() {
   sed 's/^/    stdout: /' out.txt >&2
   sed 's/^/    stderr: /' err.txt >&2
@@ -387,8 +377,4 @@ else
   fail "'$LAST' does not print the project version '$want'"
 fi
 
-if ((failures)); then
-  echo "cli_errors: $failures of $checks checks FAILED" >&2
-  exit 1
-fi
-echo "cli_errors: all $checks checks passed"
+finish --all-passed

@@ -3,10 +3,10 @@
 # valid, names every key of the registry (those of docs/scenes.md), and gives the same
 # nondimensional problem in both unit systems.
 set -euo pipefail
-BIN=${1:?binary}
-SRC=${2:?source dir}
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+# A fail of its own, unlike lib.sh's: this script counts failures only (no checks count),
+# prints them on stdout, and ends with its own summary line.
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 

@@ -7,10 +7,10 @@
 # equilibrium confirmed by the independent balance checks (<= 1e-8), no NaN or Inf in
 # any output, and the case-specific facts below. awk only: no python needed.
 set -euo pipefail
-BIN=${1:?binary}
-SRC=${2:?source dir}
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+# A fail of its own, unlike lib.sh's: this script counts failures only (no checks count),
+# prints them on stdout, and ends with its own summary line.
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 ok() { echo "ok: $*"; }
