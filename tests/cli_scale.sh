@@ -8,6 +8,10 @@
 #  * merge refuses, exit 2 and nothing written: a missing shard, a shard twice,
 #    shards of different scenes or of different N, a directory that is not a run,
 #    an existing OUT without --force; bad --jobs / --shard values are exit 2;
+#  * merge draws the scene's [plot] figures (identical to a whole run's), but not those of
+#    a scene changed since the shards ran;
+#  * SIGINT during `run --jobs 2` of a sweep: exit 130, the cases written are the first
+#    ones of the scene, the running ones marked interrupted;
 #  * the two worked examples of docs/scaling.md, run as written: GNU parallel over 4
 #    local processes, and the Slurm array script once per task with SLURM_* set.
 #
@@ -17,6 +21,7 @@ set -euo pipefail
 # shellcheck source-path=SCRIPTDIR source=lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 SHOW_STDOUT=0 # a failed expect_rc shows stderr only
+probe_plot    # HAVE_PLOT: this build draws figures
 
 # same_run A B: the same cases with the same numbers; time_s (the last column of
 # steps.csv, a member of each case in summary.json) and merged_from aside
@@ -77,6 +82,41 @@ run_bristle emerge merge $(seq -f 'e%g' 10) -o emerged
 expect_rc emerge 0
 same_run j1 emerged "merge of 10 shards, 2 of them empty"
 
+# ---- merge draws the scene's [plot] figures, as a whole run does ---------------------------------
+if ((HAVE_PLOT)); then
+  { cat "$SWEEP"; printf '\n[plot]\nkinds = loop, hysteresis\nformats = svg\n'; } >plotted.scene
+  "$BIN" run plotted.scene -o pwhole --quiet
+  for k in 1 2; do "$BIN" run plotted.scene --shard $k/2 -o p$k --quiet; done
+  run_bristle pmerge merge p1 p2 -o pmerged
+  expect_rc pmerge 0
+  if cmp -s pwhole/plots/loop.svg pmerged/plots/loop.svg && cmp -s pwhole/plots/hysteresis.svg pmerged/plots/hysteresis.svg; then
+    pass; else fail "merge: the [plot] figures differ from a whole run's"; fi
+  echo "; changed" >>plotted.scene
+  run_bristle pmerge2 merge p1 p2 -o pmerged2
+  expect_rc pmerge2 0
+  if [[ ! -e pmerged2/plots ]] && grep -q "not the one the shards ran" pmerge2.err; then pass; else fail "merge drew figures of a changed scene"; fi
+fi
+
+# ---- SIGINT during a parallel sweep: the first cases, the running ones interrupted ---------------
+sed -e 's/^steps_up *=.*/steps_up = 100000/; s/^steps_down *=.*/steps_down = 100000/' \
+    -e 's/^mu_s *=.*/mu_s = 0.01, 0.02, 0.03, 0.04, 0.05, 0.06/' -e 's/^mu_k *=.*/mu_k = 0.005/' \
+    "$SRC/scenes/stress/increments-10000.scene" >longsweep.scene
+"$BIN" run longsweep.scene -o isweep --jobs 2 --log-json isweep.log >isweep.out 2>isweep.err &
+pid=$!
+for ((i = 0; i < 600; i++)); do # both workers have started their case
+  [[ $(grep -c '"event":"case_start"' isweep.log 2>/dev/null) -ge 2 ]] && grep -q '"event":"increment"' isweep.log && break
+  sleep 0.1
+done
+kill -INT "$pid" 2>/dev/null || true
+RC=0
+wait "$pid" || RC=$?
+if [[ $RC == 130 ]]; then pass; else fail "parallel sweep: exit $RC after SIGINT, expected 130"; fi
+# the cases written are the first ones of the scene; the last ones stopped mid-cycle
+idx=$(sed -n 's/^      "index": \([0-9]*\),$/\1/p' isweep/summary.json | tr '\n' ' ')
+if [[ $idx == "0 1 " || $idx == "0 1 2 " || $idx == "0 1 2 3 " ]]; then pass; else fail "parallel sweep interrupted: case indices '$idx', expected the first 2..4"; fi
+if [[ $(grep -c '"interrupted": true' isweep/summary.json) -ge 2 ]]; then pass; else fail "parallel sweep: fewer than the run + 1 case marked interrupted"; fi
+if [[ $(find isweep -mindepth 1 -maxdepth 1 -type d | wc -l) == $(wc -w <<<"$idx") ]]; then pass; else fail "parallel sweep: case directories beyond the cases in summary.json"; fi
+
 # ---- refusals -------------------------------------------------------------------------------------
 refuse() { # refuse NAME PATTERN ARGS...: exit 2, message matching PATTERN, OUT not made
   local name=$1 pat=$2
@@ -114,7 +154,6 @@ example() { # the sh block after <!-- scaling-example:NAME -->
     code && /^```$/ { exit }
     code { print }' "$SRC/docs/scaling.md"
 }
-probe_plot
 mkdir -p ex && cd ex
 ln -s "$SRC/scenes" scenes
 "$BIN" run scenes/sweep/design-study.scene -o whole --quiet
