@@ -159,7 +159,7 @@ int rod_integrator_init(rod_integrator *ig, const gsl_odeiv2_step_type *type, si
   ig->driver = NULL;
   ig->step = NULL;
   ig->yerr = NULL;
-  ig->fused = steps > 0 && type == gsl_odeiv2_step_rk8pd;
+  ig->fused = steps > 0 && type == gsl_odeiv2_step_rk8pd && rod_rk8_available();
   if (ig->fused)
     return GSL_SUCCESS;
   if (steps > 0) {

@@ -61,7 +61,9 @@ int rod_integrate(rod_integrator *ig, double y[]);
 
 /* `steps` Prince-Dormand 8 steps of the segment over tau in [0, 1], y in place
  * (9 (1 + seg->ncols) values): GSL's rk8pd step by step, bit for bit, fused with
- * rod_rhs and without the error estimate (rod_rk8.c). */
+ * rod_rhs and without the error estimate (rod_rk8.c). Needs GNU C vector extensions:
+ * rod_rk8_available() says whether this build has them. */
+int rod_rk8_available(void);
 int rod_rk8pd_fixed(const rod_segment *seg, int steps, double y[]);
 
 #endif

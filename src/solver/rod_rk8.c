@@ -7,15 +7,35 @@
  * flags (no FMA contraction: -std=c11 turns it off). What is left out: the embedded
  * 7th-order error estimate (fixed steps never read it), the stage combinations of the
  * positions r (the right-hand side never reads r: r is a quadrature of d3, so only its
- * final sum is formed), the calls through a function pointer and the passes over
- * heap vectors of unknown length. The state is held component-major over the columns
- * (value q of column c at [q * NCP + c], the base rod in column 0) so the stage sums and
- * the variational right-hand side run over contiguous, fixed-length arrays.
+ * final sum is formed), tangent columns that stay zero, the calls through a function
+ * pointer and the passes over heap vectors of unknown length.
+ *
+ * Each 3-vector of a column (d3, m, r and their tangents) is one 4-lane vector with a
+ * zero last lane (GNU C vector extensions), so a cross product is two lane rotations,
+ * two products and a difference, in the order cross() takes them. Lanes round like
+ * scalars, so the bits do not change. Without the extensions rod_rk8_available() is 0
+ * and rod.c keeps GSL's stepper.
  */
 #include "solver/rod.h"
 #include <gsl/gsl_errno.h>
-#include <math.h>
 #include <string.h>
+
+#if defined(__GNUC__) && defined(__has_builtin)
+#if __has_builtin(__builtin_shufflevector)
+#define ROD_RK8_VECTORS 1
+#endif
+#endif
+
+#ifndef ROD_RK8_VECTORS
+int rod_rk8_available(void) { return 0; }
+int rod_rk8pd_fixed(const rod_segment *seg, int steps, double y[])
+{
+  (void)seg, (void)steps, (void)y;
+  return GSL_EUNIMPL;
+}
+#else
+
+int rod_rk8_available(void) { return 1; }
 
 /* GSL rk8pd.c: b_i,j of stages 2..13 (only the nonzero ones are used below), and the
  * 8th-order weights Abar. */
@@ -64,115 +84,107 @@ static const double Abar[] = { 14005451.0 / 335480064.0,    0.0,
                                118820643.0 / 751138087.0,   -528747749.0 / 2220607170.0,
                                1.0 / 4.0 };
 
-/* Segment parameters, component-major like the state (padding columns are zero). */
+typedef double v4 __attribute__((vector_size(4 * sizeof(double))));
+
+#define NCOL (ROD_MAXCOLS + 1)
+
+/* The segment: ell, n and, per packed column c >= 1, d ell and d n. */
 typedef struct {
-  double ell, n[3];
-  double de[ROD_MAXCOLS + 1], dn[3][ROD_MAXCOLS + 1];
-} seg_soa;
+  double ell, de[NCOL];
+  v4 n, dn[NCOL];
+} seg_v4;
 
-static inline void cross(const double a[3], const double b[3], double c[3])
-{
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
+#define INLINE static inline __attribute__((always_inline))
 
-/* rod_rhs on the component-major state x = (d3, m) of NCP columns: writes
- * the derivatives of (d3, m) to kx and of r to kr, with rod_rhs's exact expressions. */
-static inline __attribute__((always_inline)) void rhs(const seg_soa *p, int NCP, const double *x,
-                                                      double *kx, double *kr)
+/* a x b as cross() in rod.c computes it: (a1 b2 - a2 b1, a2 b0 - a0 b2, a0 b1 - a1 b0) */
+#define YZX(a) __builtin_shufflevector(a, a, 1, 2, 0, 3)
+#define ZXY(a) __builtin_shufflevector(a, a, 2, 0, 1, 3)
+#define VCROSS(a, b) (YZX(a) * ZXY(b) - ZXY(a) * YZX(b))
+
+/* rod_rhs for NC packed columns, x = (d3, m) of column c at x[2c], x[2c + 1]; the
+ * derivatives of (d3, m) go to k, of r to kr (NULL on stages 2-5: no weight in the
+ * final sum). rod_rhs's expressions, operand for operand. */
+INLINE void rhs(const seg_v4 *p, int NC, const v4 *x, v4 *k, v4 *kr)
 {
   const double ell = p->ell;
-  const double d3[3] = { x[0], x[NCP], x[2 * NCP] };
-  const double m[3] = { x[3 * NCP], x[4 * NCP], x[5 * NCP] };
-  double mxd[3], nxd[3];
-  cross(m, d3, mxd);
-  cross(p->n, d3, nxd);
-  for (int q = 0; q < 3; q++) {
-    kr[q * NCP] = -ell * d3[q];
-    kx[q * NCP] = -ell * mxd[q];
-    kx[(3 + q) * NCP] = -ell * nxd[q];
-  }
-  for (int c = 1; c < NCP; c++) { /* padding columns too: zero in, zero out */
-    const double dd3[3] = { x[c], x[NCP + c], x[2 * NCP + c] };
-    const double dm[3] = { x[3 * NCP + c], x[4 * NCP + c], x[5 * NCP + c] };
-    const double dn[3] = { p->dn[0][c], p->dn[1][c], p->dn[2][c] };
-    double a[3], b[3], cc[3], e[3], de = p->de[c];
-    cross(dm, d3, a);
-    cross(m, dd3, b);
-    cross(dn, d3, cc);
-    cross(p->n, dd3, e);
-    for (int q = 0; q < 3; q++) {
-      kr[q * NCP + c] = -ell * dd3[q] - de * d3[q];
-      kx[q * NCP + c] = -ell * (a[q] + b[q]) - de * mxd[q];
-      kx[(3 + q) * NCP + c] = -ell * (cc[q] + e[q]) - de * nxd[q];
-    }
+  const v4 d3 = x[0], m = x[1];
+  const v4 n = p->n, mxd = VCROSS(m, d3), nxd = VCROSS(n, d3);
+  if (kr)
+    kr[0] = -ell * d3;
+  k[0] = -ell * mxd;
+  k[1] = -ell * nxd;
+  for (int c = 1; c < NC; c++) {
+    const v4 dd3 = x[2 * c], dm = x[2 * c + 1], dn = p->dn[c];
+    const double de = p->de[c];
+    const v4 a = VCROSS(dm, d3), b = VCROSS(m, dd3), cc = VCROSS(dn, d3), e = VCROSS(n, dd3);
+    if (kr)
+      kr[c] = -ell * dd3 - de * d3;
+    k[2 * c] = -ell * (a + b) - de * mxd;
+    k[2 * c + 1] = -ell * (cc + e) - de * nxd;
   }
 }
 
-/* One stage combination over the (d3, m) part: xt = x + h * (sum), the sum as GSL
- * writes it (left to right, zero coefficients skipped). */
+/* One stage combination: xt = x + h * (sum), the sum as GSL writes it (left to right,
+ * zero coefficients skipped). */
 #define STAGE(sum)                                                                             \
-  for (int i = 0; i < NX; i++)                                                                 \
+  for (int i = 0; i < 2 * NC; i++)                                                             \
     xt[i] = x[i] + h * (sum);
-#define K(s) kx[s][i]
-
-static inline __attribute__((always_inline)) void steps_fixed(const seg_soa *p, int NCP, int steps,
-                                                              double *x, double *r)
-{
-  const int NX = 6 * NCP, NR = 3 * NCP;
-  double kx[13][6 * (ROD_MAXCOLS + 1)], kr[13][3 * (ROD_MAXCOLS + 1)], xt[6 * (ROD_MAXCOLS + 1)];
-  const double h = 1.0 / steps;
-  for (int k = 0; k < steps; k++) {
-    rhs(p, NCP, x, kx[0], kr[0]);
-    for (int i = 0; i < NX; i++)
-      xt[i] = x[i] + b21 * h * K(0);
-    rhs(p, NCP, xt, kx[1], kr[1]);
-    STAGE(b3[0] * K(0) + b3[1] * K(1));
-    rhs(p, NCP, xt, kx[2], kr[2]);
-    STAGE(b4[0] * K(0) + b4[2] * K(2));
-    rhs(p, NCP, xt, kx[3], kr[3]);
-    STAGE(b5[0] * K(0) + b5[2] * K(2) + b5[3] * K(3));
-    rhs(p, NCP, xt, kx[4], kr[4]);
-    STAGE(b6[0] * K(0) + b6[3] * K(3) + b6[4] * K(4));
-    rhs(p, NCP, xt, kx[5], kr[5]);
-    STAGE(b7[0] * K(0) + b7[3] * K(3) + b7[4] * K(4) + b7[5] * K(5));
-    rhs(p, NCP, xt, kx[6], kr[6]);
-    STAGE(b8[0] * K(0) + b8[3] * K(3) + b8[4] * K(4) + b8[5] * K(5) + b8[6] * K(6));
-    rhs(p, NCP, xt, kx[7], kr[7]);
-    STAGE(b9[0] * K(0) + b9[3] * K(3) + b9[4] * K(4) + b9[5] * K(5) + b9[6] * K(6) +
-          b9[7] * K(7));
-    rhs(p, NCP, xt, kx[8], kr[8]);
-    STAGE(b10[0] * K(0) + b10[3] * K(3) + b10[4] * K(4) + b10[5] * K(5) + b10[6] * K(6) +
-          b10[7] * K(7) + b10[8] * K(8));
-    rhs(p, NCP, xt, kx[9], kr[9]);
-    STAGE(b11[0] * K(0) + b11[3] * K(3) + b11[4] * K(4) + b11[5] * K(5) + b11[6] * K(6) +
-          b11[7] * K(7) + b11[8] * K(8) + b11[9] * K(9));
-    rhs(p, NCP, xt, kx[10], kr[10]);
-    STAGE(b12[0] * K(0) + b12[3] * K(3) + b12[4] * K(4) + b12[5] * K(5) + b12[6] * K(6) +
-          b12[7] * K(7) + b12[8] * K(8) + b12[9] * K(9) + b12[10] * K(10));
-    rhs(p, NCP, xt, kx[11], kr[11]);
-    STAGE(b13[0] * K(0) + b13[3] * K(3) + b13[4] * K(4) + b13[5] * K(5) + b13[6] * K(6) +
-          b13[7] * K(7) + b13[8] * K(8) + b13[9] * K(9) + b13[10] * K(10) + b13[11] * K(11));
-    rhs(p, NCP, xt, kx[12], kr[12]);
+#define K(s) k[s][i]
 #define FINAL(k)                                                                               \
   (Abar[0] * k[0][i] + Abar[5] * k[5][i] + Abar[6] * k[6][i] + Abar[7] * k[7][i] +            \
    Abar[8] * k[8][i] + Abar[9] * k[9][i] + Abar[10] * k[10][i] + Abar[11] * k[11][i] +        \
    Abar[12] * k[12][i])
-    for (int i = 0; i < NX; i++)
-      x[i] += h * FINAL(kx);
-    for (int i = 0; i < NR; i++)
+
+INLINE void steps_fixed(const seg_v4 *p, int NC, int steps, v4 *x, v4 *r)
+{
+  v4 k[13][2 * NCOL], kr[13][NCOL], xt[2 * NCOL];
+  const double h = 1.0 / steps;
+  for (int n = 0; n < steps; n++) {
+    rhs(p, NC, x, k[0], kr[0]);
+    for (int i = 0; i < 2 * NC; i++)
+      xt[i] = x[i] + b21 * h * K(0);
+    rhs(p, NC, xt, k[1], NULL);
+    STAGE(b3[0] * K(0) + b3[1] * K(1));
+    rhs(p, NC, xt, k[2], NULL);
+    STAGE(b4[0] * K(0) + b4[2] * K(2));
+    rhs(p, NC, xt, k[3], NULL);
+    STAGE(b5[0] * K(0) + b5[2] * K(2) + b5[3] * K(3));
+    rhs(p, NC, xt, k[4], NULL);
+    STAGE(b6[0] * K(0) + b6[3] * K(3) + b6[4] * K(4));
+    rhs(p, NC, xt, k[5], kr[5]);
+    STAGE(b7[0] * K(0) + b7[3] * K(3) + b7[4] * K(4) + b7[5] * K(5));
+    rhs(p, NC, xt, k[6], kr[6]);
+    STAGE(b8[0] * K(0) + b8[3] * K(3) + b8[4] * K(4) + b8[5] * K(5) + b8[6] * K(6));
+    rhs(p, NC, xt, k[7], kr[7]);
+    STAGE(b9[0] * K(0) + b9[3] * K(3) + b9[4] * K(4) + b9[5] * K(5) + b9[6] * K(6) +
+          b9[7] * K(7));
+    rhs(p, NC, xt, k[8], kr[8]);
+    STAGE(b10[0] * K(0) + b10[3] * K(3) + b10[4] * K(4) + b10[5] * K(5) + b10[6] * K(6) +
+          b10[7] * K(7) + b10[8] * K(8));
+    rhs(p, NC, xt, k[9], kr[9]);
+    STAGE(b11[0] * K(0) + b11[3] * K(3) + b11[4] * K(4) + b11[5] * K(5) + b11[6] * K(6) +
+          b11[7] * K(7) + b11[8] * K(8) + b11[9] * K(9));
+    rhs(p, NC, xt, k[10], kr[10]);
+    STAGE(b12[0] * K(0) + b12[3] * K(3) + b12[4] * K(4) + b12[5] * K(5) + b12[6] * K(6) +
+          b12[7] * K(7) + b12[8] * K(8) + b12[9] * K(9) + b12[10] * K(10));
+    rhs(p, NC, xt, k[11], kr[11]);
+    STAGE(b13[0] * K(0) + b13[3] * K(3) + b13[4] * K(4) + b13[5] * K(5) + b13[6] * K(6) +
+          b13[7] * K(7) + b13[8] * K(8) + b13[9] * K(9) + b13[10] * K(10) + b13[11] * K(11));
+    rhs(p, NC, xt, k[12], kr[12]);
+    for (int i = 0; i < 2 * NC; i++)
+      x[i] += h * FINAL(k);
+    for (int i = 0; i < NC; i++)
       r[i] += h * FINAL(kr);
-#undef FINAL
   }
 }
 #undef STAGE
 #undef K
+#undef FINAL
 
 /* A tangent column that starts at zero with no forcing (d ell = 0, d n = 0) stays
  * exactly zero: on the tip segment the columns of F_N and f | xi are such. Those are
  * skipped, and the live ones packed (col[] maps packed -> column of y). */
-static int live_columns(const rod_segment *seg, const double *y, int col[ROD_MAXCOLS + 1])
+static int live_columns(const rod_segment *seg, const double *y, int col[NCOL])
 {
   int nc = 0;
   col[nc++] = 0;
@@ -188,34 +200,15 @@ static int live_columns(const rod_segment *seg, const double *y, int col[ROD_MAX
   return nc;
 }
 
-/* y (column-major, 9 per column: r, d3, m) <-> component-major x = (d3, m), r. */
-static void gather(const double *y, const int *col, int nc, int ncp, double *x, double *r)
+#define LOAD3(a) ((v4){ (a)[0], (a)[1], (a)[2], 0.0 })
+static void store3(const v4 *v, double *a)
 {
-  memset(x, 0, sizeof(double) * 6 * ncp);
-  memset(r, 0, sizeof(double) * 3 * ncp);
-  for (int c = 0; c < nc; c++)
-    for (int q = 0; q < 3; q++) {
-      const double *yc = y + ROD_NSTATE * col[c];
-      r[q * ncp + c] = yc[q];
-      x[q * ncp + c] = yc[3 + q];
-      x[(3 + q) * ncp + c] = yc[6 + q];
-    }
+  a[0] = (*v)[0], a[1] = (*v)[1], a[2] = (*v)[2];
 }
 
-static void scatter(const double *x, const double *r, const int *col, int nc, int ncp, double *y)
-{
-  for (int c = 0; c < nc; c++)
-    for (int q = 0; q < 3; q++) {
-      double *yc = y + ROD_NSTATE * col[c];
-      yc[q] = r[q * ncp + c];
-      yc[3 + q] = x[q * ncp + c];
-      yc[6 + q] = x[(3 + q) * ncp + c];
-    }
-}
-
-/* With 5 tangent columns the stage sums are 36 long: 4-wide AVX halves their cost.
- * Chosen at load time where the CPU has it (an ifunc); lanes round like scalar code and
- * AVX2 without FMA does no contraction, so the bits do not change. */
+/* With 5 tangent columns the stage sums are 12 vectors long: AVX does them 4 lanes at
+ * a time. Chosen at load time where the CPU has it (an ifunc); AVX2 without FMA does no
+ * contraction, so the bits do not change. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
 #define ROD_RK8_CLONES __attribute__((target_clones("avx2", "default")))
 #else
@@ -226,27 +219,39 @@ ROD_RK8_CLONES int rod_rk8pd_fixed(const rod_segment *seg, int steps, double y[]
 {
   if (steps < 1 || seg->ncols < 0 || seg->ncols > ROD_MAXCOLS)
     return GSL_EINVAL;
-  int col[ROD_MAXCOLS + 1];
+  int col[NCOL];
   int nc = live_columns(seg, y, col);
-  /* 1, 3 and 6 columns are the shooting's cases: fixed-length loops for 1, <= 4, 6 */
-  int ncp = nc == 1 ? 1 : nc <= 4 ? 4 : ROD_MAXCOLS + 1;
-  seg_soa p;
+  seg_v4 p;
   memset(&p, 0, sizeof p);
   p.ell = seg->ell;
-  memcpy(p.n, seg->n, sizeof p.n);
+  p.n = LOAD3(seg->n);
   for (int c = 1; c < nc; c++) {
     p.de[c] = seg->dell[col[c] - 1];
-    for (int q = 0; q < 3; q++)
-      p.dn[q][c] = seg->dn[col[c] - 1][q];
+    p.dn[c] = LOAD3(seg->dn[col[c] - 1]);
   }
-  double x[6 * (ROD_MAXCOLS + 1)], r[3 * (ROD_MAXCOLS + 1)];
-  gather(y, col, nc, ncp, x, r);
-  if (ncp == 1)
-    steps_fixed(&p, 1, steps, x, r);
-  else if (ncp == 4)
-    steps_fixed(&p, 4, steps, x, r);
-  else
-    steps_fixed(&p, ROD_MAXCOLS + 1, steps, x, r);
-  scatter(x, r, col, nc, ncp, y);
+  v4 x[2 * NCOL], r[NCOL];
+  for (int c = 0; c < nc; c++) {
+    const double *yc = y + ROD_NSTATE * col[c];
+    r[c] = LOAD3(yc);
+    x[2 * c] = LOAD3(yc + 3);
+    x[2 * c + 1] = LOAD3(yc + 6);
+  }
+  /* the shooting's cases get fixed-length loops: the rod alone, the free fiber's 2
+   * columns, the tip segment's 3 and the root segment's 5 */
+  switch (nc) {
+  case 1: steps_fixed(&p, 1, steps, x, r); break;
+  case 3: steps_fixed(&p, 3, steps, x, r); break;
+  case 4: steps_fixed(&p, 4, steps, x, r); break;
+  case 6: steps_fixed(&p, 6, steps, x, r); break;
+  default: steps_fixed(&p, nc, steps, x, r); break;
+  }
+  for (int c = 0; c < nc; c++) {
+    double *yc = y + ROD_NSTATE * col[c];
+    store3(&r[c], yc);
+    store3(&x[2 * c], yc + 3);
+    store3(&x[2 * c + 1], yc + 6);
+  }
   return GSL_SUCCESS;
 }
+
+#endif
