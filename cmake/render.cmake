@@ -117,7 +117,10 @@ if(BRISTLE_HAVE_RENDER)
     PkgConfig::RENDER_CAIRO PkgConfig::RENDER_PNG PkgConfig::RENDER_CGLM Threads::Threads m)
   if("osmesa" IN_LIST _render_backends)
     target_compile_definitions(bristle_render PRIVATE BRISTLE_RENDER_OSMESA=1)
-    target_link_libraries(bristle_render PRIVATE PkgConfig::RENDER_OSMESA)
+    # headers only: libOSMesa (and the LLVM it brings, ~0.1 s of loading) is dlopen'ed
+    # when a frame is first drawn (backend_osmesa.c), not at every process start
+    target_include_directories(bristle_render PRIVATE ${RENDER_OSMESA_INCLUDE_DIRS})
+    target_link_libraries(bristle_render PRIVATE ${CMAKE_DL_LIBS})
   endif()
   if("egl" IN_LIST _render_backends)
     target_compile_definitions(bristle_render PRIVATE BRISTLE_RENDER_EGL=1)
