@@ -208,8 +208,8 @@ static void store3(const v4 *v, double *a)
 
 /* With 5 tangent columns the stage sums are 12 vectors long: AVX does them 4 lanes at
  * a time. Chosen at load time where the CPU has it (an ifunc); AVX2 without FMA does no
- * contraction, so the bits do not change. */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+ * contraction, so the bits do not change. ifuncs need glibc. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__)
 #define ROD_RK8_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define ROD_RK8_CLONES
