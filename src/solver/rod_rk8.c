@@ -20,6 +20,10 @@
 #include <gsl/gsl_errno.h>
 #include <string.h>
 
+#ifdef __clang__
+#pragma clang fp contract(off) /* GCC's -std=c11 already contracts nothing */
+#endif
+
 #if defined(__GNUC__) && defined(__has_builtin)
 #if __has_builtin(__builtin_shufflevector)
 #define ROD_RK8_VECTORS 1
