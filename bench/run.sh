@@ -85,11 +85,12 @@ e2e() { # name, command...
 }
 say "end to end: critical-mu, run fig9 ($E2E_RUNS runs each; hyperfine: $(command -v hyperfine || echo no))"
 e2e critical_mu "$BUILD/bristle" critical-mu scenes/default.scene
-e2e fig9 "$BUILD/bristle" run scenes/paper/fig9.scene -o "$T/fig9" --quiet
+e2e fig9 "$BUILD/bristle" run scenes/paper/fig9.scene -o "$T/fig9" --quiet --force
 
-# CPU time of the solve itself: `bristle run` records each case's process CPU time
-# (summary.json time_s, CLOCK_PROCESS_CPUTIME_ID), which a busy machine disturbs far less
-# than the wall clock; the peer records process_time beside its wall clock.
+# CPU time of the solve itself: `bristle run` records each case's CPU time (summary.json
+# time_s, CLOCK_THREAD_CPUTIME_ID of the thread that solved it, so --jobs does not add the
+# other cases' work), which a busy machine disturbs far less than the wall clock; the peer
+# records process_time beside its wall clock.
 say "CPU time: bristle run bench/peers/cycle_mu005.scene and scenes/paper/fig9.scene ($CPU_RUNS runs)"
 mkdir -p "$T/cpu"
 i=0

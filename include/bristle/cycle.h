@@ -44,7 +44,7 @@ typedef struct {
   bristle_equilibrium eq;   /**< the accepted equilibrium */
   int halvings;             /**< increment halvings needed to reach it */
   int slips;                /**< slip events located inside this increment */
-  double time_s;            /**< CPU time of the increment */
+  double time_s;            /**< CPU time of the increment (the calling thread's) */
 } bristle_step;
 
 /** What a point of the traced path is. */
@@ -107,7 +107,7 @@ typedef struct {
   int failed;               /**< status of the failure, 0 if none */
   double failed_load;       /**< Pbar that could not be reached */
   char message[512];        /**< what failed and what was tried */
-  double time_s;
+  double time_s;            /**< CPU time of the whole cycle (the calling thread's) */
 } bristle_cycle;
 
 /** @brief An empty cycle. @param[out] cyc cycle */

@@ -162,9 +162,10 @@ static int collect_cases(const merge_shard *s, size_t n, merge_case **out, size_
   qsort(mc, m, sizeof *mc, by_index);
   for (size_t i = 1; i < m; i++)
     if (mc[i].index == mc[i - 1].index) {
+      int code = merge_fail("case index %ld appears twice (%s and %s)", mc[i].index,
+                            s[mc[i - 1].shard].dir, s[mc[i].shard].dir);
       free(mc);
-      return merge_fail("case index %ld appears twice (%s and %s)", mc[i].index,
-                        s[mc[i - 1].shard].dir, s[mc[i].shard].dir);
+      return code;
     }
   *out = mc;
   *count = m;

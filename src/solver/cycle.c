@@ -36,10 +36,12 @@
 #define EVENT_MAX_ITER 100
 #define RETRACT_FRACTION 1e-5  /* of the largest load: the end of a retraction cascade */
 
+/* the calling thread's CPU time: cases of a sweep may run on several threads at once
+ * (bristle run --jobs), and the process clock would count them all */
 static double cpu_seconds(void)
 {
   struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
