@@ -112,7 +112,7 @@ cp run/case/steps.csv partial/case/
 run_bristle partial plot partial --kind loop
 expect_rc partial 2
 expect_err partial "summary.json"
-[[ ! -e partial/plots/loop.png ]] && pass || fail "an incomplete run got a plot"
+[[ ! -e partial/plots ]] && pass || fail "an incomplete run got a plot (or an empty plots/)"
 # a malformed CSV names FILE:LINE
 cp -r run broken
 rm -rf broken/plots
@@ -120,7 +120,7 @@ head -c 300 run/case/path.csv >broken/case/path.csv
 run_bristle broken plot broken --kind loop
 expect_rc broken 2
 expect_err broken "path.csv:[0-9]+"
-[[ ! -e broken/plots/loop.png && ! -e broken/plots/loop.png.tmp ]] && pass || fail "a malformed run got a plot"
+[[ ! -e broken/plots ]] && pass || fail "a malformed run got a plot (or an empty plots/)"
 # a truncated summary names FILE:LINE:COL
 head -c 200 run/summary.json >broken/summary.json
 run_bristle brokenjson plot broken --kind hysteresis

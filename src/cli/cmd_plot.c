@@ -10,6 +10,7 @@
 #include "cli/cli.h"
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #ifndef BRISTLE_HAVE_PLOT
 
@@ -222,6 +223,7 @@ int cmd_plot(int argc, char **argv)
       return EXIT_BADINPUT;
     }
   }
+  int made_dir = *dir && !is_dir(dir); /* removed again if no figure goes into it */
   if (*dir) {
     int err = io_mkdir_p(dir);
     if (err) {
@@ -259,6 +261,8 @@ int cmd_plot(int argc, char **argv)
               (t1.tv_sec - t0.tv_sec) * 1e3 + (t1.tv_nsec - t0.tv_nsec) * 1e-6);
     }
   }
+  if (made_dir && worst != EXIT_OK)
+    rmdir(dir); /* only when empty */
   return worst;
 }
 

@@ -11,6 +11,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 int cli_plots_check(const char *scene_path, const bristle_case *c)
 {
@@ -87,6 +88,8 @@ int cli_write_plots(const char *who, const char *out, const char *shown,
               ps->formats & 4 ? "pdf" : "");
     }
   }
+  if (worst != EXIT_OK)
+    rmdir(dir); /* only when empty: no figure could be drawn, so leave no plots/ behind */
   return worst;
 #endif
 }
