@@ -4,7 +4,8 @@
  * The shooting integrates from the tip to the clamp with fixed steps. Here the rod is
  * integrated the other way, from the clamp (r = 0, d3 = e_z, d1 = e_x) with the
  * solution's root moment and the piecewise-constant internal force, by an adaptive
- * rk8pd at 1e-13 — a different path and a different integrator. A solution is
+ * rk8pd at a hundredth of the requested tolerance (check_tolerance) — a different path
+ * and a different integrator. A solution is
  * trusted when this forward rod closes: zero tip moment, contact on the edge, the same
  * tip, unit tangent, and global force and moment balance of the external loads about
  * the root (-m(0) + r_c x F_c + r_tip x F_tip = 0) with the positions found here.
@@ -31,11 +32,21 @@ static double dist(const double a[3], const double b[3])
               (a[2] - b[2]) * (a[2] - b[2]));
 }
 
+/* The forward pass must be much more accurate than what it verifies, and no more: two
+ * digits below the requested tolerance (1e-10 for the default 1e-8), never looser than
+ * 1e-10, never below what double precision can give. At 1e-13 for every tolerance it was
+ * 23 % of a warm solve and 31 % of a cycle (docs/performance.md, "Peer: SciPy"). */
+static double check_tolerance(double tolerance)
+{
+  return fmax(1e-14, fmin(1e-10, 1e-2 * tolerance));
+}
+
 int solver_check_init(bristle_solver *w)
 {
+  double tol = check_tolerance(w->params.tolerance);
   w->fwd_sys = (gsl_odeiv2_system){ rod_forward_rhs, rod_forward_jac, FWD_DIM, &w->fwd };
   w->fwd_driver = gsl_odeiv2_driver_alloc_y_new(&w->fwd_sys, gsl_odeiv2_step_rk8pd, 1e-3,
-                                                1e-13, 1e-13);
+                                                tol, tol);
   return w->fwd_driver ? BRISTLE_OK : BRISTLE_ENOMEM;
 }
 
