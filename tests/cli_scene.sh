@@ -25,8 +25,9 @@ done
 # the two unit systems describe the same bristle: same Pbar path in a solve
 a=$("$BIN" solve "$TMP/inch-pound.scene" --load 0.005 | grep '"Pbar"')
 b=$("$BIN" solve "$TMP/si.scene" --load 0.022241108 | grep '"Pbar"')
-# (the registry's SI modulus default is 30e6 psi rounded to 2.0684e11 Pa: 1.3e-5 apart)
-awk -v a="${a//[!0-9.e-]/}" -v b="${b//[!0-9.e-]/}" 'BEGIN{d=a-b; if(d<0)d=-d; exit !(d < 2e-5*a)}' \
+# (the SI modulus default is 30e6 psi converted exactly; the SI scene's example inertia
+# and the load 0.022241108 N are written to 8 digits, so the two agree to ~3e-8)
+awk -v a="${a//[!0-9.e-]/}" -v b="${b//[!0-9.e-]/}" 'BEGIN{d=a-b; if(d<0)d=-d; exit !(d < 1e-7*a)}' \
   || fail "inch-pound and SI defaults differ: $a vs $b"
 # bad usage
 "$BIN" scene > /dev/null 2>&1 && fail "scene without --defaults succeeded" || [ $? -eq 2 ] || fail "scene without --defaults: not exit 2"

@@ -662,7 +662,7 @@ static void test_minimal_defaults(void)
   s = expect_ok("SI defaults", "units = si\n[bristle]\nlength = 0.0072644\n[load]\np_max = 0.02\n");
   if (s && get_case(s, 0, &c)) {
     CHECK(c.units == BRISTLE_UNITS_SI);
-    CHECK_CLOSE("SI E default", c.modulus, 2.0684e11, 0, 0);
+    CHECK_CLOSE("SI E default", c.modulus, 30e6 * 6894.757293168361, 1e-15, 0);
     CHECK_CLOSE("SI r default = 0.0014 in", c.radius, 0.0014 * 0.0254, 1e-12, 0);
   }
   bristle_scene_free(s);

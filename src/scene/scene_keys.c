@@ -37,8 +37,8 @@ const scene_key scene_keys[SK_COUNT] = {
 
   [SK_LENGTH] = { "bristle", "length", SKT_NUMBER, SKU_LENGTH, 0, { 0, 0 }, 0, INF, 1, 1,
                   { NULL }, SK_EDGE_ALL, "(required)", "free length L of the bristle, root to tip" },
-  [SK_MODULUS] = { "bristle", "modulus", SKT_NUMBER, SKU_MODULUS, 1, { 30e6, 2.0684e11 }, 0, INF,
-                   1, 1, { NULL }, SK_EDGE_ALL, "30e6 psi / 2.0684e11 Pa",
+  [SK_MODULUS] = { "bristle", "modulus", SKT_NUMBER, SKU_MODULUS, 1, { 30e6, 2.068427187950508e11 }, 0, INF,
+                   1, 1, { NULL }, SK_EDGE_ALL, "30e6 psi / 2.068427188e11 Pa",
                    "Young's modulus E" },
   [SK_INERTIA] = { "bristle", "inertia", SKT_NUMBER, SKU_INERTIA, 0, { 0, 0 }, 0, INF, 1, 1,
                    { NULL }, SK_EDGE_ALL, "pi r^4 / 4 from radius",
