@@ -7,6 +7,7 @@
 #   * $BUILD/bench/bench_equilibrium   one equilibrium, warm (a 1 % load step) and cold;
 #   * $BUILD/bench/bench_cycle         100 + 100 cycle (mu 0.05), Fig. 9 sweep, critical mu;
 #   * $BUILD/bench/bench_render        720p and 1080p frames end to end (if present);
+#   * $BUILD/bench/bench_plot          the loop plot in process and as a process (if present);
 #   * $BUILD/bristle critical-mu scenes/default.scene and
 #     $BUILD/bristle run scenes/paper/fig9.scene, end to end (process start to exit), with
 #     hyperfine when it is installed, else a loop (median, min, max);
@@ -63,6 +64,12 @@ if [ -x "$BUILD/bench/bench_render" ]; then
     say "bench_render failed (exit $?): $(head -c 300 "$T/render.err")"
 fi
 
+if [ -x "$BUILD/bench/bench_plot" ]; then
+  say "bench_plot"
+  "$BUILD/bench/bench_plot" >"$T/plot.txt" 2>"$T/plot.err" || \
+    say "bench_plot failed (exit $?): $(head -c 300 "$T/plot.err")"
+fi
+
 # end to end: one line "median min max" in seconds
 e2e() { # name, command...
   name=$1; shift
@@ -86,6 +93,9 @@ e2e() { # name, command...
 say "end to end: critical-mu, run fig9 ($E2E_RUNS runs each; hyperfine: $(command -v hyperfine || echo no))"
 e2e critical_mu "$BUILD/bristle" critical-mu scenes/default.scene
 e2e fig9 "$BUILD/bristle" run scenes/paper/fig9.scene -o "$T/fig9" --quiet --force
+# a 32-case sweep on one core and on all of them (docs/scaling.md)
+e2e sweep_j1 "$BUILD/bristle" run scenes/sweep/design-study.scene -o "$T/sweep" --quiet --force --jobs 1
+e2e sweep_jn "$BUILD/bristle" run scenes/sweep/design-study.scene -o "$T/sweep" --quiet --force
 
 # CPU time of the solve itself: `bristle run` records each case's CPU time (summary.json
 # time_s, CLOCK_THREAD_CPUTIME_ID of the thread that solved it, so --jobs does not add the
@@ -135,6 +145,13 @@ if os.path.exists(rp):
         m = re.match(r"\s*(\d+)x(\d+)\s+serial\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)", line)
         if m:
             render[m.group(2)] = tuple(float(m.group(k)) * 1e-3 for k in (3, 4, 5))
+plot = {}
+pp = os.path.join(T, "plot.txt")
+if os.path.exists(pp):
+    for line in open(pp):
+        m = re.match(r"\s*(loop png\+svg \(bristle_plot_run\)|bristle plot --kind loop \(process\))\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)", line)
+        if m and m.group(1) not in plot:
+            plot[m.group(1)] = tuple(float(m.group(k)) * 1e-3 for k in (2, 3, 4))
 def e2e(name):
     p = os.path.join(T, "e2e_%s.txt" % name)
     return tuple(float(x) for x in open(p).read().split()) if os.path.exists(p) else None
@@ -190,6 +207,10 @@ table = [
     ("`bristle run scenes/paper/fig9.scene` (process)", e2e("fig9"), None, None),
     ("720p frame end to end (render + png)", render.get("720"), None, None),
     ("1080p frame end to end (render + png)", render.get("1080"), None, None),
+    ("loop plot, 8 cases × 400 points, PNG + SVG (in process)", plot.get("loop png+svg (bristle_plot_run)"), None, None),
+    ("`bristle plot RUN --kind loop` (process)", plot.get("bristle plot --kind loop (process)"), None, None),
+    ("`bristle run scenes/sweep/design-study.scene --jobs 1` (32 cases, process)", e2e("sweep_j1"), None, None),
+    ("the same, `--jobs` = %d cores (process)" % os.cpu_count(), e2e("sweep_jn"), None, None),
 ]
 cpu_of = {  # the peer's CPU time beside its wall clock, for the wall-clock rows
     "equilibrium warm": pcpu(W), "equilibrium cold": pcpu(get(peer, "equilibrium", "timing_cold")),
@@ -209,7 +230,7 @@ print("peer: SciPy %s, %s rtol = %g, atol = %g; root %s xtol = %g. bristle: defa
           peer.get("scipy", "?"), s.get("integrator", "?"), s.get("rtol", float("nan")),
           s.get("atol", float("nan")), s.get("root", "?"), s.get("xtol", float("nan"))))
 print("Times are wall clock (medians of repeats) except the two \"CPU time\" rows, which "
-      "compare process CPU time (bristle run's time_s; the peer's process_time); \"peer CPU "
+      "compare CPU time (bristle run's time_s: the CPU time of the thread that solved each case; the peer's process_time); \"peer CPU "
       "median\" shows how much of the peer's wall clock was its own work on this machine now.")
 print("agree: |peer − bristle| ≤ 1e-6 · max(|bristle|, 0.01) on tip, s1, F_N, f, xi "
       "(nondimensional) and the slip loads; worst difference in brackets.")
