@@ -100,33 +100,56 @@ typedef struct {
   double load_scale; /* the largest |Pbar| of the path: what "tiny" is measured against */
 } tracer;
 
-/* The start of the next solve: the current state, extrapolated along the branch from
- * the previous path point when both lie on it (same contact mode and state, and for a
- * held contact the same xi): a secant predictor that saves Newton iterations. */
+/* Two equilibria on the same branch: same contact mode, state and unknowns, and for a
+ * held contact the same xi, at different loads. */
+static int same_branch(const bristle_point *p, bristle_step_state state,
+                       const bristle_equilibrium *b)
+{
+  const bristle_equilibrium *a = &p->eq;
+  return p->state == state && a->mode == b->mode && a->unknowns == b->unknowns &&
+         a->load != b->load && (b->mode != BRISTLE_CONTACT_STICK || a->xi == b->xi);
+}
+
+/* The start of the next solve: the current state, extrapolated along the branch through
+ * the previous path points when they lie on it (same contact mode and state, and for a
+ * held contact the same xi): a quadratic through three points, else a secant through
+ * two. The better start saves Newton iterations; the solve itself is unchanged. */
 static bristle_equilibrium predict(const tracer *t, double target)
 {
   bristle_equilibrium g = t->cur;
   size_t n = t->cyc->npath;
   if (n == 0)
     return g;
-  const bristle_point *last = &t->cyc->path[n - 1];
-  if (last->eq.load == t->cur.load && n >= 2) /* that is the current state itself */
-    last = &t->cyc->path[n - 2];
-  const bristle_equilibrium *a = &last->eq, *b = &t->cur;
-  if (last->state != t->state ||
-      a->mode != b->mode || a->unknowns != b->unknowns || a->load == b->load ||
-      (b->mode == BRISTLE_CONTACT_STICK && a->xi != b->xi))
+  size_t k = n - 1;
+  if (t->cyc->path[k].eq.load == t->cur.load) { /* that is the current state itself */
+    if (k == 0)
+      return g;
+    k--;
+  }
+  const bristle_point *pa = &t->cyc->path[k], *po = k > 0 ? &t->cyc->path[k - 1] : NULL;
+  const bristle_equilibrium *a = &pa->eq, *b = &t->cur;
+  if (!same_branch(pa, t->state, b))
     return g;
   double r = (target - b->load) / (b->load - a->load);
   if (!(fabs(r) <= 2))
     return g;
+  /* weights of b, a (and o) in the extrapolated value at target */
+  double wb = 1 + r, wa = -r, wo = 0;
+  if (po && same_branch(po, t->state, a) && po->eq.load != b->load &&
+      (po->eq.load - a->load) * (a->load - b->load) > 0) { /* o, a, b in load order */
+    double x = target, x0 = po->eq.load, x1 = a->load, x2 = b->load;
+    wo = (x - x1) * (x - x2) / ((x0 - x1) * (x0 - x2));
+    wa = (x - x0) * (x - x2) / ((x1 - x0) * (x1 - x2));
+    wb = (x - x0) * (x - x1) / ((x2 - x0) * (x2 - x1));
+  }
+  const bristle_equilibrium *o = wo != 0 ? &po->eq : a;
   for (int i = 0; i < b->unknowns; i++)
-    g.u[i] = b->u[i] + r * (b->u[i] - a->u[i]);
-  g.s1 = b->s1 + r * (b->s1 - a->s1);
-  g.F_N = b->F_N + r * (b->F_N - a->F_N);
-  g.f = b->f + r * (b->f - a->f);
+    g.u[i] = wb * b->u[i] + wa * a->u[i] + wo * o->u[i];
+  g.s1 = wb * b->s1 + wa * a->s1 + wo * o->s1;
+  g.F_N = wb * b->F_N + wa * a->F_N + wo * o->F_N;
+  g.f = wb * b->f + wa * a->f + wo * o->f;
   if (b->mode != BRISTLE_CONTACT_STICK)
-    g.xi = b->xi + r * (b->xi - a->xi);
+    g.xi = wb * b->xi + wa * a->xi + wo * o->xi;
   return g;
 }
 
