@@ -277,7 +277,13 @@ static int mr_fdf(const gsl_vector *x, void *params, gsl_vector *f, gsl_matrix *
   bristle_solver *w = params;
   w->evaluations++;
   w->jacobians++;
-  return solver_residual_jacobian(w, x->data, f->data, J->data);
+  int status = solver_residual_jacobian(w, x->data, f->data, J->data);
+  size_t n = (size_t)w->nunknowns;
+  if (status == GSL_SUCCESS && J->tda == n) { /* kept: hybridsj overwrites J */
+    memcpy(w->jac_last, J->data, sizeof(double) * n * n);
+    w->jac_last_valid = 1;
+  }
+  return status;
 }
 
 static int mr_df(const gsl_vector *x, void *params, gsl_matrix *J)
@@ -452,6 +458,7 @@ int bristle_equilibrium_solve(bristle_solver *w, double load, const bristle_cont
   gsl_multiroot_function_fdf fdf = { mr_f, mr_df, mr_fdf, (size_t)n, w };
   gsl_vector_view x0 = gsl_vector_view_array(u0, n);
   w->evaluations = w->jacobians = 0;
+  w->jac_last_valid = 0;
 
   int status = gsl_multiroot_fdfsolver_set(s, &fdf, &x0.vector);
   int iter = 0;
@@ -474,9 +481,11 @@ int bristle_equilibrium_solve(bristle_solver *w, double load, const bristle_cont
              w->residual_tol, iter);
     return BRISTLE_ENOCONV;
   }
-  /* hybridsj's Jacobian at the solution (exact at the start, rank-one updated since)
-   * is good enough for a condition estimate and costs nothing */
-  return solver_finish(w, s->x->data, s->J->data, eq);
+  /* The condition estimate comes from the last exact Jacobian of this solve, evaluated
+   * at its start (or a restart), within a Newton step of the solution: it costs nothing.
+   * Not from s->J: hybridsj keeps its own factors there, and the condition computed from
+   * it before 2026-12-14 was not the Jacobian's (|s->J - J| was about twice |J|). */
+  return solver_finish(w, s->x->data, w->jac_last_valid ? w->jac_last : NULL, eq);
 }
 
 /* The state the unknowns u describe (converged or not): one shot, no acceptance checks.

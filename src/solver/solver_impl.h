@@ -49,6 +49,11 @@ struct bristle_solver {
   gsl_odeiv2_system fwd_sys;
   gsl_odeiv2_driver *fwd_driver;
 
+  /* the last Jacobian evaluated exactly (mr_fdf), at a point of the solve in progress:
+   * hybridsj leaves something else in its J (its factors), not the Jacobian */
+  double jac_last[25];
+  int jac_last_valid;
+
   /* counters of the last solve */
   int evaluations, jacobians;
   double last_residual;
