@@ -211,6 +211,35 @@ static void test_jacobian(void)
   bristle_solver_free(w);
 }
 
+/* The reported condition number is that of a Jacobian: along a warm-started path it
+ * agrees with the condition of the exact Jacobian at the solution (iterate_state
+ * evaluates it there). It once came from hybridsj's internal matrix, off by a median
+ * factor of about 3. */
+static void test_condition(void)
+{
+  bristle_solver *w = straight_solver(LBAR, 45 * DEG, NULL);
+  bristle_contact_spec slide = { .mode = BRISTLE_CONTACT_SLIDE, .friction_ratio = 0.05 };
+  bristle_equilibrium prev, eq, exact;
+  int ok = solve_checked(w, 0.5, &frictionless, &prev, "condition start"), n = 0;
+  double worst = 0;
+  for (double load = 0.6; ok && load <= 5.0; load += 0.1) {
+    if (!CHECK_MSG(bristle_equilibrium_solve(w, load, &slide, &prev, &eq) == BRISTLE_OK,
+                   "condition path: warm-started solve converged"))
+      break;
+    bristle_iterate it = { 0, load, slide, eq.unknowns, eq.u, NULL, 0 };
+    if (bristle_solver_iterate_state(w, &it, &exact) != BRISTLE_OK)
+      break;
+    worst = fmax(worst, fabs(eq.condition - exact.condition) / exact.condition);
+    n++;
+    prev = eq;
+  }
+  printf("condition along 45 solves: worst |reported - exact at the solution| / exact = %.3g\n",
+         worst);
+  CHECK_MSG(n >= 40, "the condition path solved");
+  CHECK_MSG(worst < 0.2, "the reported condition is the Jacobian's (within 20 %)");
+  bristle_solver_free(w);
+}
+
 /* Held at the frictionless contact point, the stick solve needs no friction. */
 static void test_stick_consistency(void)
 {
@@ -341,6 +370,7 @@ int main(void)
   test_mirror_and_planar();
   test_huge_circle();
   test_jacobian();
+  test_condition();
   test_stick_consistency();
   test_steppers_agree();
   test_shape();
