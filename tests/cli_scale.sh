@@ -8,6 +8,7 @@
 #  * merge refuses, exit 2 and nothing written: a missing shard, a shard twice,
 #    shards of different scenes or of different N, a directory that is not a run,
 #    an existing OUT without --force; bad --jobs / --shard values are exit 2;
+#  * frames: every PNG of an 8-case sweep at --jobs 3 (two encoder threads) equals --jobs 1's;
 #  * merge draws the scene's [plot] figures (identical to a whole run's), but not those of
 #    a scene changed since the shards ran;
 #  * SIGINT during `run --jobs 2` of a sweep: exit 130, the cases written are the first
@@ -81,6 +82,24 @@ expect_rc e10 0
 run_bristle emerge merge $(seq -f 'e%g' 10) -o emerged
 expect_rc emerge 0
 same_run j1 emerged "merge of 10 shards, 2 of them empty"
+
+# ---- frames: --jobs 3 (2 PNG encoders) writes every frame as --jobs 1 does ----------------------
+{ cat "$SWEEP" | sed -e 's/^steps_up *=.*/steps_up = 20/' -e 's/^steps_down *=.*/steps_down = 20/'
+  printf '\n[render]\nwidth = 320\nheight = 240\nframes = 12\ncamera = iso\n'; } >framed.scene
+run_bristle fr1 run framed.scene -o fr1 --jobs 1 --quiet
+if grep -q "no renderer" fr1.err; then
+  pass # a build without the renderer: nothing to compare
+else
+  expect_rc fr1 0
+  run_bristle fr3 run framed.scene -o fr3 --jobs 3 --quiet
+  expect_rc fr3 0
+  nf=0 bad=0
+  for f in fr1/*/frames/*.png; do
+    nf=$((nf + 1))
+    cmp -s "$f" "fr3/${f#fr1/}" || bad=$((bad + 1))
+  done
+  if ((nf == 8 * 12 && bad == 0)); then pass; else fail "frames at --jobs 3: $bad of $nf differ from --jobs 1 (expected 96 identical)"; fi
+fi
 
 # ---- merge draws the scene's [plot] figures, as a whole run does ---------------------------------
 if ((HAVE_PLOT)); then
