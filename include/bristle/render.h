@@ -90,6 +90,9 @@ enum {
   BRISTLE_DRAW_ALL = 0xff
 };
 
+/** The most PNG encoder threads a renderer takes (bristle_render_options.encoders). */
+#define BRISTLE_RENDER_MAX_ENCODERS 16
+
 typedef struct {
   int width, height;            /**< pixels, 16 .. 8192 (default 1280 x 720) */
   int msaa;                     /**< samples wanted, 1 .. 16, clamped to GL_MAX_SAMPLES (4) */
@@ -106,8 +109,9 @@ typedef struct {
   double plate_thickness;       /**< drawn plate thickness / L (default 0.12) */
   int tube_sides;               /**< polygon sides of the tube, 6 .. 64 (default 24) */
   int png_level;                /**< zlib level 0 .. 9 (default 1; filter NONE) */
-  int encoders;                 /**< PNG encoder threads 1 .. 16 (default 1): frames are
-                                     encoded while the next ones draw (bristle run: --jobs) */
+  int encoders;                 /**< PNG encoder threads 1 .. BRISTLE_RENDER_MAX_ENCODERS
+                                     (default 1): frames are encoded while the next ones
+                                     draw (bristle run: --jobs) */
   bristle_edge edge;            /**< the edge (type NONE: no plate) */
   /** box to frame, nondimensional: the whole cycle, so frames do not jump.
    *  bounds[0..2] = min, bounds[3..5] = max; min > max (the default) = frame each

@@ -275,7 +275,6 @@ typedef struct {
   const char *scene_path;
   const bristle_scene *scene;
   case_result *cases;
-  size_t ncases;          /* cases of this run (this shard's) */
   int quiet;
   run_progress *prog;
   const char *work;       /* where everything is written until the rename */
@@ -395,7 +394,7 @@ static void draw_case_frames(run_ctx *ctx, case_result *r, const char *dir, cons
   int encoders = ctx->jobs > 2 ? ctx->jobs - 1 : 1;
   run_frames_job job = { ctx->scene_path, &r->c, bristle_scene_case_count(ctx->scene), r->w,
                          &r->edge, &r->sc, &r->cyc, dir, sdir, run_progress_frame,
-                         &r->progress, encoders > 16 ? 16 : encoders };
+                         &r->progress, encoders };
   int rc = run_frames(&job, ctx->quiet);
   if (rc != EXIT_OK) {
     ctx->render_worst = rc; /* later cases still solve, but draw nothing more */
@@ -661,7 +660,7 @@ int cmd_run(int argc, char **argv)
     return code;
   }
   size_t n = shard_cases(cases, total, o.shard_index, o.shard_count);
-  run_ctx ctx = { o.path, scene, cases, n, o.quiet, &prog, od.tmp, od.target, o.jobs,
+  run_ctx ctx = { o.path, scene, cases, o.quiet, &prog, od.tmp, od.target, o.jobs,
                   EXIT_OK, EXIT_OK, 0 };
   g_stop = 0;
   struct sigaction old_int, old_term;

@@ -276,7 +276,9 @@ static int make_options(const run_frames_job *job, frames_state *st, bristle_ren
   opt->fiber_scale = rs->fiber_scale;
   opt->force_scale = rs->force_scale;
   opt->png_level = rs->png_level;
-  opt->encoders = job->encoders > 0 ? job->encoders : 1;
+  opt->encoders = job->encoders < 1                             ? 1
+                  : job->encoders > BRISTLE_RENDER_MAX_ENCODERS ? BRISTLE_RENDER_MAX_ENCODERS
+                                                                : job->encoders;
   opt->edge = *job->edge;
   if (bristle_camera_preset_parse(rs->camera, &opt->camera.preset) != BRISTLE_OK)
     opt->camera.preset = BRISTLE_CAMERA_ISO;

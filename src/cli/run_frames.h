@@ -25,7 +25,8 @@ typedef struct {
                                  run writes into a temporary renamed to OUT at the end */
   void (*on_frame)(size_t done, size_t total, void *ctx); /* after each frame (may be NULL) */
   void *on_frame_ctx;
-  int encoders;               /* PNG encoder threads (0: 1); composite frames have one writer */
+  int encoders;               /* PNG encoder threads (clamped to 1 .. BRISTLE_RENDER_MAX_ENCODERS);
+                                 composite frames have one writer */
 } run_frames_job;
 
 /* EXIT_OK, or EXIT_BADINPUT after printing "SCENE:LINE: ..." (no renderer in this

@@ -22,7 +22,6 @@ typedef struct {
   __typeof__(&OSMesaCreateContextAttribs) create;
   __typeof__(&OSMesaMakeCurrent) make_current;
   __typeof__(&OSMesaDestroyContext) destroy;
-  __typeof__(&OSMesaGetProcAddress) get_proc;
 } osmesa_api;
 
 typedef struct {
@@ -59,8 +58,9 @@ static int load_osmesa(osmesa_api *api, char *msg, size_t msg_len)
   api->create = (__typeof__(api->create))dlsym(lib, "OSMesaCreateContextAttribs");
   api->make_current = (__typeof__(api->make_current))dlsym(lib, "OSMesaMakeCurrent");
   api->destroy = (__typeof__(api->destroy))dlsym(lib, "OSMesaDestroyContext");
-  api->get_proc = (__typeof__(api->get_proc))dlsym(lib, "OSMesaGetProcAddress");
-  if (!api->create || !api->make_current || !api->destroy || !api->get_proc) {
+  /* OSMesaGetProcAddress is looked up by osmesa_get_proc, which has no backend to keep it */
+  if (!api->create || !api->make_current || !api->destroy ||
+      !dlsym(lib, "OSMesaGetProcAddress")) {
     snprintf(msg, msg_len, "libOSMesa lacks OSMesaCreateContextAttribs (Mesa >= 11.2 needed)");
     return BRISTLE_ERENDER;
   }

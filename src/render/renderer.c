@@ -33,7 +33,7 @@
 
 /* encoders threads share a queue of encoders + 1 frame buffers: the frame being drawn
  * and one per encoder */
-#define MAX_ENCODERS 16
+#define MAX_ENCODERS BRISTLE_RENDER_MAX_ENCODERS
 #define MAX_SLOTS (MAX_ENCODERS + 1)
 
 typedef struct {

@@ -135,7 +135,7 @@ static bristle_equilibrium predict(const tracer *t, double target)
     return g;
   /* weights of b, a (and o) in the extrapolated value at target */
   double wb = 1 + r, wa = -r, wo = 0;
-  if (po && same_branch(po, t->state, a) && po->eq.load != b->load &&
+  if (po && same_branch(po, t->state, a) &&
       (po->eq.load - a->load) * (a->load - b->load) > 0) { /* o, a, b in load order */
     double x = target, x0 = po->eq.load, x1 = a->load, x2 = b->load;
     wo = (x - x1) * (x - x2) / ((x0 - x1) * (x0 - x2));
