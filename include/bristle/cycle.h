@@ -44,7 +44,7 @@ typedef struct {
   bristle_equilibrium eq;   /**< the accepted equilibrium */
   int halvings;             /**< increment halvings needed to reach it */
   int slips;                /**< slip events located inside this increment */
-  double time_s;            /**< CPU time of the increment (the calling thread's) */
+  double time_s;            /**< elapsed (monotonic) time of the increment on the calling thread */
 } bristle_step;
 
 /** What a point of the traced path is. */

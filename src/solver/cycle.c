@@ -45,6 +45,17 @@ static double cpu_seconds(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Elapsed time, for one increment. The thread CPU clock is a system call (about 1.5 us
+ * on this machine's kernel; two per increment were 10 % of a 100 + 100 cycle); the
+ * monotonic clock is read in user space (vDSO) in about 20 ns. On a thread that has its
+ * core (bristle run --jobs <= cores) the two agree. */
+static double elapsed_seconds(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 void bristle_cycle_init(bristle_cycle *cyc) { memset(cyc, 0, sizeof *cyc); }
 
 void bristle_cycle_free(bristle_cycle *cyc)
@@ -582,7 +593,7 @@ static int record_step(tracer *t, size_t k, int halvings, double ts)
     return BRISTLE_ENOMEM;
   c->steps[c->n++] = (bristle_step){ .index = (int)k, .phase = t->phase, .state = t->state,
                                      .eq = t->cur, .halvings = halvings, .slips = t->events,
-                                     .time_s = cpu_seconds() - ts };
+                                     .time_s = elapsed_seconds() - ts };
   return BRISTLE_OK;
 }
 
@@ -627,7 +638,7 @@ int bristle_cycle_run_hooked(bristle_solver *w, const double *pbar, size_t nload
            nloads);
       break;
     }
-    double ts = cpu_seconds();
+    double ts = elapsed_seconds();
     t.step = (int)k;
     t.phase = k ? phase_of(pbar[k - 1], pbar[k]) : BRISTLE_PHASE_START;
     t.events = 0;
