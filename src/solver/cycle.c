@@ -85,6 +85,18 @@ const char *bristle_point_kind_name(bristle_point_kind k)
 }
 
 /* Grow an array of `size`-byte items to hold one more. */
+static int reserve_for(void **items, size_t want, size_t *cap, size_t size)
+{
+  if (want <= *cap)
+    return BRISTLE_OK;
+  void *p = realloc(*items, want * size);
+  if (!p)
+    return BRISTLE_ENOMEM;
+  *items = p;
+  *cap = want;
+  return BRISTLE_OK;
+}
+
 static int reserve(void **items, size_t n, size_t *cap, size_t size)
 {
   if (n < *cap)
@@ -625,6 +637,12 @@ int bristle_cycle_run_hooked(bristle_solver *w, const double *pbar, size_t nload
     if (!isfinite(pbar[k]))
       return BRISTLE_EINVAL;
   double t0 = cpu_seconds();
+  /* one row per increment, and the path's few more (events, slip ends): sized once, so
+   * the arrays are not copied as they grow (a realloc chain touched twice the memory) */
+  if (reserve_for((void **)&cyc->steps, cyc->n + nloads, &cyc->capacity, sizeof *cyc->steps) ||
+      reserve_for((void **)&cyc->path, cyc->npath + nloads + nloads / 8 + 8, &cyc->path_capacity,
+                  sizeof *cyc->path))
+    return BRISTLE_ENOMEM;
   tracer t = { .w = w, .fr = fr, .cyc = cyc };
   for (size_t k = 0; k < nloads; k++)
     t.load_scale = fmax(t.load_scale, fabs(pbar[k]));
