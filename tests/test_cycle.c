@@ -264,6 +264,34 @@ static void test_bad_input(void)
   bristle_solver_free(w);
 }
 
+/* An increment that cannot converge must fail, in bounded time. At tolerance 1e-12 the
+ * Newton stop (1e-14) is below what P = 100 allows (the residual's floor is 1.5e-14
+ * near Pbar 62): reach() halved the step below the load's resolution, where a "solve"
+ * at the same load succeeded and reset the halving bound, and looped for ever, growing
+ * the path (2026-12-18). Converging later would pass too: bounded is what is checked. */
+static void test_unreachable_increment(void)
+{
+  bristle_edge e;
+  bristle_edge_straight(0.93, M_PI / 4, &e);
+  bristle_solver_params sp;
+  bristle_solver_params_default(&sp);
+  bristle_solver_params_for_tolerance(1e-12, &sp);
+  bristle_solver *w = bristle_solver_alloc(&e, &sp);
+  bristle_cycle c;
+  bristle_cycle_init(&c);
+  double p[51];
+  for (int k = 0; k <= 50; k++)
+    p[k] = 2.0 * k;
+  bristle_friction none = { 0, 0 };
+  int status = bristle_cycle_run(w, p, 51, &none, &c);
+  printf("Pbar 0 -> 100 at 1e-12: status %d after %zu increments, %zu path points: %s\n", status,
+         c.n, c.npath, c.message);
+  CHECK_MSG(c.npath < 2000, "a failing increment ends: the path stays short");
+  CHECK_MSG(status == BRISTLE_OK || c.message[0] != '\0', "a failure says why");
+  bristle_cycle_free(&c);
+  bristle_solver_free(w);
+}
+
 int main(void)
 {
   test_bad_input();
@@ -273,5 +301,6 @@ int main(void)
   test_stick_slip();
   test_snap_through();
   test_lift_off();
+  test_unreachable_increment();
   return test_summary("test_cycle");
 }

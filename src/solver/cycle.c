@@ -26,6 +26,7 @@
 #include <time.h>
 
 #define CYCLE_MAX_HALVINGS 12
+#define CYCLE_MIN_STEP 1e-9      /* of the increment: the smallest piece it is split into */
 #define CYCLE_MAX_EVENTS 256     /* slips inside one increment */
 #define WALK_FIRST_STEP 1e-6     /* first move of the held point (lengths / L) */
 #define WALK_MAX_STEP 0.02
@@ -551,7 +552,7 @@ static int advance(tracer *t, double target)
  * smooth piece of the path has enough points for the fourth-order energy quadrature. */
 static int reach(tracer *t, double target, int *halvings)
 {
-  double step = target - t->cur.load;
+  double step = target - t->cur.load, smallest = CYCLE_MIN_STEP * fabs(step);
   int failures = 0; /* in a row: the bound on splitting */
   *halvings = 0;
   while (1) {
@@ -576,6 +577,12 @@ static int reach(tracer *t, double target, int *halvings)
       return status;
     ++*halvings;
     step = 0.5 * (to - t->cur.load);
+    /* A step this small makes no progress: below the load's resolution the "solve" at
+     * the same load succeeds, resets `failures`, and the step doubles into the failure
+     * again — a run at tolerance 1e-12 to Pbar 100 looped so, growing its path, until
+     * killed (2026-12-18). */
+    if (fabs(step) < smallest || t->cur.load + step == t->cur.load)
+      return status;
   }
 }
 
