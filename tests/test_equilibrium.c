@@ -226,7 +226,8 @@ static void test_condition(void)
     if (!CHECK_MSG(bristle_equilibrium_solve(w, load, &slide, &prev, &eq) == BRISTLE_OK,
                    "condition path: warm-started solve converged"))
       break;
-    bristle_iterate it = { 0, load, slide, eq.unknowns, eq.u, NULL, 0 };
+    /* tip_steps 0: the tip segment's steps are taken from the solution's s1 */
+    bristle_iterate it = { .load = load, .spec = slide, .unknowns = eq.unknowns, .u = eq.u };
     if (bristle_solver_iterate_state(w, &it, &exact) != BRISTLE_OK)
       break;
     worst = fmax(worst, fabs(eq.condition - exact.condition) / exact.condition);
@@ -290,6 +291,42 @@ static void test_steppers_agree(void)
   }
 }
 
+/* The tip segment (1 - s1 long) takes fewer steps than the root segment, as many as keep
+ * every step within L / steps (equilibrium.c, tip_steps_for). The default tolerance
+ * (1e-8) must still hold where that segment is long: a low edge (lbar 0.3, 0.7 L of
+ * free tip) under the highest load of the step table's calibration (Pbar 20), against
+ * a tight solve (1e-12: 32 steps, Newton to 1e-14). */
+static void test_tip_segment_steps(void)
+{
+  static const double lbars[] = { 0.3, 0.6, LBAR }, loads[] = { 2, 10, 20 };
+  double worst = 0;
+  for (size_t i = 0; i < 3; i++) {
+    bristle_edge e;
+    bristle_edge_straight(lbars[i], 45 * DEG, &e);
+    bristle_solver_params p, tight;
+    bristle_solver_params_default(&p);
+    bristle_solver_params_default(&tight);
+    bristle_solver_params_for_tolerance(1e-12, &tight);
+    bristle_solver *w = bristle_solver_alloc(&e, &p), *ref = bristle_solver_alloc(&e, &tight);
+    for (size_t k = 0; w && ref && k < 3; k++) {
+      bristle_equilibrium eq, exact;
+      if (!solve_checked(w, loads[k], &frictionless, &eq, "tip steps, default") ||
+          !solve_checked(ref, loads[k], &frictionless, &exact, "tip steps, tight"))
+        continue;
+      double err = fmax(fabs(eq.s1 - exact.s1), fabs(eq.F_N - exact.F_N) / fmax(1, loads[k]));
+      for (int c = 0; c < 3; c++)
+        err = fmax(err, fabs(eq.tip[c] - exact.tip[c]));
+      worst = fmax(worst, err);
+    }
+    CHECK_MSG(w && ref, "tip steps: solvers allocated");
+    bristle_solver_free(w);
+    bristle_solver_free(ref);
+  }
+  printf("tip-segment steps: worst error of tip, s1, F_N at lbar 0.3-0.93, Pbar 2-20 = %.3g\n",
+         worst);
+  CHECK_MSG(worst <= 1e-8, "the default tolerance holds with the tip segment's fewer steps");
+}
+
 static void test_shape(void)
 {
   bristle_solver *w = straight_solver(LBAR, 45 * DEG, NULL);
@@ -349,6 +386,8 @@ static void test_monitor(void)
   CHECK_CLOSE("last reported residual is the solve's", log.res[log.n - 1 < 63 ? log.n - 1 : 63],
               eq.residual, 1e-12, 1e-300);
   CHECK_MSG(log.res[0] > eq.residual, "the residual falls");
+  CHECK_MSG(log.last.tip_steps >= 1 && log.last.tip_steps < sp.steps,
+            "the tip segment (0.07 L) took fewer steps than the root segment");
   CHECK(bristle_solver_iterate_state(w, &log.last, &again) == BRISTLE_OK);
   CHECK_CLOSE("iterate state = the equilibrium: tip x", again.tip[0], eq.tip[0], 0, 1e-12);
   CHECK_CLOSE("iterate state = the equilibrium: tip y", again.tip[1], eq.tip[1], 0, 1e-12);
@@ -373,6 +412,7 @@ int main(void)
   test_condition();
   test_stick_consistency();
   test_steppers_agree();
+  test_tip_segment_steps();
   test_shape();
   test_monitor();
   return test_summary("test_equilibrium");

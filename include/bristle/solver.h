@@ -90,7 +90,8 @@ typedef enum {
 
 typedef struct {
   char stepper[16];        /**< rk4 rkf45 rkck rk8pd msadams msbdf bsimp */
-  int steps;               /**< > 0: fixed steps per segment; 0: adaptive with `tolerance` */
+  int steps;               /**< > 0: fixed steps per length L (root segment: steps; tip
+                                segment: in proportion to its length); 0: adaptive */
   double tolerance;        /**< accuracy target of the results (relative to L) */
   double residual_tol;     /**< Newton stop: max |residual|; 0 = derived from tolerance */
   bristle_jacobian_kind jacobian;
@@ -178,6 +179,8 @@ typedef struct {
   const double *u;            /**< the unknowns (tip angles a, b; s1, F_N, f or xi) */
   const double *residual;     /**< the shooting residuals at u */
   double residual_norm;       /**< max |residual| */
+  int tip_steps;              /**< fixed steps of the tip segment in this solve (0: unknown,
+                                   taken from u's s1) */
 } bristle_iterate;
 
 /** Called with every Newton iterate of every solve of a workspace. */

@@ -42,6 +42,7 @@ typedef struct {
   bristle_contact_spec spec;
   int unknowns;
   double u[5], r[5], rnorm;
+  int tip_steps;
   int have_state;
   bristle_equilibrium eq; /* the iterate's rod state (have_state) */
 } debug_iterate;
@@ -87,6 +88,7 @@ static void monitor(const bristle_iterate *it, void *ctx)
     d->r[i] = it->residual[i];
   }
   d->rnorm = it->residual_norm;
+  d->tip_steps = it->tip_steps;
 }
 
 static const char *mode_name(bristle_contact_mode m)
@@ -478,7 +480,8 @@ static int replay(debug_run *d, const double *pbar, const bristle_friction *fr, 
   /* the rod state of every iterate (after the run: the monitor must not re-enter) */
   for (size_t k = 0; k < d->rec.n; k++) {
     debug_iterate *it = &d->rec.v[k];
-    bristle_iterate bi = { it->iteration, it->load, it->spec, it->unknowns, it->u, it->r, it->rnorm };
+    bristle_iterate bi = { it->iteration, it->load, it->spec,  it->unknowns,
+                           it->u,         it->r,    it->rnorm, it->tip_steps };
     it->have_state = bristle_solver_iterate_state(d->w, &bi, &it->eq) == BRISTLE_OK;
   }
   return BRISTLE_OK;

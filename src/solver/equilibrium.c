@@ -117,7 +117,7 @@ static int shoot_rod(bristle_solver *w, const double *u, int ncols, double *y, s
   if (contact && ncols)
     seg->dell[2] = -1.0;
   rod_integrator *ig = ncols ? &w->ig_tangent[contact] : &w->ig_plain;
-  int status = rod_integrate(ig, y);
+  int status = rod_integrate(ig, contact ? w->tip_steps : w->steps, y);
   if (status != GSL_SUCCESS || !contact) {
     if (trace) trace->xi = 0;
     return status;
@@ -142,7 +142,7 @@ static int shoot_rod(bristle_solver *w, const double *u, int ncols, double *y, s
     seg->dell[j] = j == 2 ? 1.0 : 0.0;
     memcpy(seg->dn[j], dFc[j], sizeof dFc[j]);
   }
-  return rod_integrate(ig, y);
+  return rod_integrate(ig, w->steps, y);
 }
 
 static void memo_store(bristle_solver *w, const double *u, const double *y,
@@ -373,13 +373,29 @@ static double condition_1norm(const double *J, int n)
  * the loaded fiber shrinks like 1/sqrt(Pbar), so the steps grow like sqrt(Pbar / 20) to
  * keep rk8pd's error where the table put it (docs/stability.md: at Pbar = 100 the
  * largest balance error of the 0 -> 100 path falls from 4.3e-6 to 2.5e-9). */
+#define TIP_STEP_FACTOR 2.0 /* tip segment steps per (steps x its length): tip_steps_for */
+
 static void scale_steps(bristle_solver *w, double load)
 {
   if (w->base_steps <= 0)
     return;
   double factor = fabs(load) > 20 ? sqrt(fabs(load) / 20) : 1.0;
-  int steps = (int)ceil(w->base_steps * fmin(factor, 64.0));
-  w->ig_plain.steps = w->ig_tangent[0].steps = w->ig_tangent[1].steps = steps;
+  w->steps = w->tip_steps = (int)ceil(w->base_steps * fmin(factor, 64.0));
+}
+
+/* The step table was measured on a segment of length L: its accuracy is that of steps
+ * no longer than L / steps. The root segment (length s1 < 1) keeps `steps`; the tip
+ * segment is only 1 - s1 long (0.07 L on the paper's bristle), and the same step
+ * length would need ceil(steps (1 - s1)) of them. Twice that: at Pbar = 100 the tip
+ * segment carries the whole load over 0.3 L, and with 1.25 times the balance check
+ * rose from 2.4e-9 to 8.7e-9 of its 1e-8 limit (docs/accuracy.md); on the paper's
+ * bristle it is 2 steps where 10 were taken, a fifth of a cycle's time. The count is
+ * fixed for a whole solve, from the starting guess, so the residual stays a smooth
+ * function of the unknowns. */
+static int tip_steps_for(const bristle_solver *w, double s1)
+{
+  double n = ceil(TIP_STEP_FACTOR * w->steps * (1.0 - s1));
+  return !(n >= 1) ? 1 : n > w->steps ? w->steps : (int)n;
 }
 
 static void configure(bristle_solver *w, double load, const bristle_contact_spec *spec)
@@ -419,7 +435,7 @@ static void report_iterate(bristle_solver *w, int iteration, const gsl_multiroot
     return;
   bristle_iterate it = { .iteration = iteration, .load = w->load, .spec = w->spec,
                          .unknowns = w->nunknowns, .u = s->x->data, .residual = s->f->data,
-                         .residual_norm = res };
+                         .residual_norm = res, .tip_steps = w->tip_steps };
   w->monitor(&it, w->monitor_ctx);
 }
 
@@ -437,6 +453,9 @@ int bristle_solver_iterate_state(bristle_solver *w, const bristle_iterate *it,
   bristle_iterate_fn saved = w->monitor;
   w->monitor = NULL;
   configure(w, it->load, &it->spec);
+  if (w->nunknowns == 5 && w->steps > 0)
+    w->tip_steps = it->tip_steps >= 1 && it->tip_steps <= w->steps ? it->tip_steps
+                                                                    : tip_steps_for(w, it->u[2]);
   double y[ROD_NSTATE];
   int status = fill_state(w, it->u, NULL, eq, y);
   if (status == BRISTLE_OK)
@@ -454,6 +473,8 @@ int bristle_equilibrium_solve(bristle_solver *w, double load, const bristle_cont
   int n = w->nunknowns;
   double u0[5];
   guess_from(w, guess, u0);
+  if (n == 5 && w->steps > 0)
+    w->tip_steps = tip_steps_for(w, u0[2]);
   gsl_multiroot_fdfsolver *s = w->newton[n == 5];
   gsl_multiroot_function_fdf fdf = { mr_f, mr_df, mr_fdf, (size_t)n, w };
   gsl_vector_view x0 = gsl_vector_view_array(u0, n);
@@ -621,7 +642,7 @@ bristle_solver *bristle_solver_alloc(const bristle_edge *edge, const bristle_sol
   int steps = multistep ? 0 : params->steps;
   if (strcmp(params->stepper, "rk4") == 0 && steps == 0)
     steps = 64; /* rk4 has no error estimate worth adapting on */
-  w->base_steps = steps;
+  w->base_steps = w->steps = w->tip_steps = steps;
   w->residual_tol = params->residual_tol > 0 ? params->residual_tol
                                              : fmax(1e-14, 1e-3 * params->tolerance);
   int ok = rod_integrator_init(&w->ig_plain, type, ROD_NSTATE, steps, 0.1 * params->tolerance,

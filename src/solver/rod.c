@@ -155,7 +155,7 @@ int rod_integrator_init(rod_integrator *ig, const gsl_odeiv2_step_type *type, si
 {
   ig->sys = (gsl_odeiv2_system){ rod_rhs, rod_jac, dim, seg };
   ig->dim = dim;
-  ig->steps = steps;
+  ig->fixed = steps > 0;
   ig->driver = NULL;
   ig->step = NULL;
   ig->yerr = NULL;
@@ -185,15 +185,15 @@ void rod_integrator_free(rod_integrator *ig)
   ig->yerr = NULL;
 }
 
-int rod_integrate(rod_integrator *ig, double y[])
+int rod_integrate(rod_integrator *ig, int steps, double y[])
 {
   double t = 0.0;
   int status = GSL_SUCCESS;
   if (ig->fused) {
-    status = rod_rk8pd_fixed(ig->sys.params, ig->steps, y);
-  } else if (ig->steps > 0) {
-    double h = 1.0 / ig->steps;
-    for (int k = 0; k < ig->steps && status == GSL_SUCCESS; k++, t = k * h)
+    status = rod_rk8pd_fixed(ig->sys.params, steps, y);
+  } else if (ig->fixed) {
+    double h = 1.0 / steps;
+    for (int k = 0; k < steps && status == GSL_SUCCESS; k++, t = k * h)
       status = gsl_odeiv2_step_apply(ig->step, t, h, y, ig->yerr, NULL, NULL, &ig->sys);
   } else {
     gsl_odeiv2_driver_reset_hstart(ig->driver, 1e-2);

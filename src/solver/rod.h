@@ -40,14 +40,15 @@ int rod_forward_rhs(double t, const double y[], double dydt[], void *params);
 int rod_forward_jac(double t, const double y[], double *dfdy, double dfdt[], void *params);
 
 /* Integrator of one segment: a GSL stepper run either with a fixed number of steps
- * over tau in [0, 1] or adaptively to a tolerance; rk8pd with fixed steps (the default)
- * runs rod_rk8pd_fixed instead of GSL, with the same result. */
+ * over tau in [0, 1] (the count is given per call: segments of one shot differ in
+ * length) or adaptively to a tolerance; rk8pd with fixed steps (the default) runs
+ * rod_rk8pd_fixed instead of GSL, with the same result. */
 typedef struct {
   gsl_odeiv2_system sys;
   gsl_odeiv2_driver *driver; /* adaptive mode */
   gsl_odeiv2_step *step;     /* fixed mode: plain steps, no error control */
   double *yerr;
-  int steps;                 /* > 0: fixed steps; 0: adaptive */
+  int fixed;                 /* 1: fixed steps; 0: adaptive */
   int fused;                 /* fixed-step rk8pd: rod_rk8pd_fixed */
   size_t dim;
 } rod_integrator;
@@ -56,8 +57,9 @@ const gsl_odeiv2_step_type *rod_stepper_type(const char *name, int *multistep);
 int rod_integrator_init(rod_integrator *ig, const gsl_odeiv2_step_type *type, size_t dim,
                         int steps, double tolerance, rod_segment *seg);
 void rod_integrator_free(rod_integrator *ig);
-/* Integrate tau 0 -> 1 in place. Returns GSL_SUCCESS or a GSL error code. */
-int rod_integrate(rod_integrator *ig, double y[]);
+/* Integrate tau 0 -> 1 in place, in `steps` equal steps in fixed mode (ignored in
+ * adaptive mode). Returns GSL_SUCCESS or a GSL error code. */
+int rod_integrate(rod_integrator *ig, int steps, double y[]);
 
 /* `steps` Prince-Dormand 8 steps of the segment over tau in [0, 1], y in place
  * (9 (1 + seg->ncols) values): GSL's rk8pd step by step, bit for bit, fused with
