@@ -226,7 +226,7 @@ for name, b, p, case in table:
 s = get(peer, "settings") or {}
 print()
 print("peer: SciPy %s, %s rtol = %g, atol = %g; root %s xtol = %g. bristle: default "
-      "tolerance 1e-8 (rk8pd, 10 fixed steps per segment)." % (
+      "tolerance 1e-8 (rk8pd, 10 fixed steps at Pbar 20, scaled to the load)." % (
           peer.get("scipy", "?"), s.get("integrator", "?"), s.get("rtol", float("nan")),
           s.get("atol", float("nan")), s.get("root", "?"), s.get("xtol", float("nan"))))
 print("Times are wall clock (medians of repeats) except the two \"CPU time\" rows, which "

@@ -327,6 +327,42 @@ static void test_tip_segment_steps(void)
   CHECK_MSG(worst <= 1e-8, "the default tolerance holds with the tip segment's fewer steps");
 }
 
+/* Below Pbar = 20 the solver takes fewer steps than the table's count, in proportion to
+ * sqrt(Pbar / 20) with 15 % of margin (equilibrium.c, scale_steps). The free cantilever,
+ * the table's worst case, must keep each tolerance at every load up to 20, here every
+ * 0.25 against the exact elastica. The 1e-10 row is the tight one: with the bare sqrt
+ * law it reached 1.3e-10 at Pbar 5. */
+static void test_load_scaled_steps(void)
+{
+  static const double tolerances[] = { 1e-8, 1e-10 };
+  bristle_edge e;
+  bristle_edge_none(&e);
+  for (size_t t = 0; t < 2; t++) {
+    bristle_solver_params p;
+    bristle_solver_params_default(&p);
+    bristle_solver_params_for_tolerance(tolerances[t], &p);
+    bristle_solver *w = bristle_solver_alloc(&e, &p);
+    double worst = 0, at = 0;
+    for (int k = 1; w && k <= 80; k++) {
+      double load = 0.25 * k, x, z, angle;
+      bristle_equilibrium eq;
+      if (!CHECK_MSG(bristle_reference_elastica(load, &x, &z, &angle) == BRISTLE_OK &&
+                         bristle_equilibrium_continue(w, load, &frictionless, &eq) == BRISTLE_OK,
+                     "load-scaled steps: solved"))
+        continue;
+      /* the balance check, too, within the tolerance (it is up to 3.5e-9 at 1e-8) */
+      double err = fmax(fmax(fabs(eq.tip[0] - x), fabs(eq.tip[2] - z)), eq.balance_error);
+      if (err > worst)
+        worst = err, at = load;
+    }
+    printf("load-scaled steps, tolerance %.0e: worst tip or balance error over Pbar 0.25-20 = "
+           "%.3g at %g\n",
+           tolerances[t], worst, at);
+    CHECK_MSG(w && worst <= tolerances[t], "the tolerance holds at every load below 20");
+    bristle_solver_free(w);
+  }
+}
+
 static void test_shape(void)
 {
   bristle_solver *w = straight_solver(LBAR, 45 * DEG, NULL);
@@ -413,6 +449,7 @@ int main(void)
   test_stick_consistency();
   test_steppers_agree();
   test_tip_segment_steps();
+  test_load_scaled_steps();
   test_shape();
   test_monitor();
   return test_summary("test_equilibrium");

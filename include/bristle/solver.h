@@ -90,8 +90,9 @@ typedef enum {
 
 typedef struct {
   char stepper[16];        /**< rk4 rkf45 rkck rk8pd msadams msbdf bsimp */
-  int steps;               /**< > 0: fixed steps per length L (root segment: steps; tip
-                                segment: in proportion to its length); 0: adaptive */
+  int steps;               /**< > 0: fixed steps per length L at Pbar 20, scaled by
+                                sqrt(Pbar / 20) and, on the tip segment, by its length
+                                (docs/model.md §5); 0: adaptive with `tolerance` */
   double tolerance;        /**< accuracy target of the results (relative to L) */
   double residual_tol;     /**< Newton stop: max |residual|; 0 = derived from tolerance */
   bristle_jacobian_kind jacobian;

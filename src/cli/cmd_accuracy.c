@@ -9,7 +9,7 @@
  *     f = rho F_N, or held at its xi), so f is not trivially 0;
  *   - with friction, also the cycle's hysteresis H (bristle_cycle_run) and the critical
  *     coefficient mu_cr (bristle_critical_mu) over the scene's load path.
- * Grid: rk4 and rk8pd with fixed steps per segment, the adaptive rkf45 rkck rk8pd
+ * Grid: rk4 and rk8pd with fixed steps (per length L at Pbar 20, scaled by the solver), the adaptive rkf45 rkck rk8pd
  * msadams msbdf bsimp at 1e-3 .. 1e-12, and the default table (rk8pd, steps from
  * bristle_solver_params_for_tolerance) at 1e-4 .. 1e-14.
  * Reference: the exact elastica for an edge-free scene; otherwise rk8pd with 128 fixed
@@ -66,7 +66,7 @@ static const char *const mode_name[] = { "fixed", "adaptive", "table" };
 typedef struct {
   char stepper[16];
   setting_mode mode;
-  int steps;          /* fixed: per segment; table: from the table; adaptive: 0 */
+  int steps;          /* fixed: bristle_solver_params.steps; table: from the table; adaptive: 0 */
   double tolerance;   /* adaptive / table: requested; fixed: 0 (not written) */
 } setting;
 
@@ -528,7 +528,7 @@ static int make_reference(problem *pb, reference_report *rep, double *ref_tip)
       }
     errors_of(pb, pb->ref, ref_tip, &v);
     r = v;
-    rep->what = "rk8pd, 128 fixed steps per segment, Newton to 1e-14";
+    rep->what = "rk8pd, 128 fixed steps (at Pbar 20, scaled), Newton to 1e-14";
     rep->check = "rkck adaptive at 1e-13";
   }
   for (int q = 0; q < NQ; q++)

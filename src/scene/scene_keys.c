@@ -98,7 +98,7 @@ const scene_key scene_keys[SK_COUNT] = {
                           "Newton iterations per equilibrium" },
   [SK_STEPS] = { "solver", "steps", SKT_INTEGER, SKU_NONE, 0, { 0, 0 }, 0, 1000000, 0, 0, { NULL },
                  SK_EDGE_ALL, "derived from tolerance",
-                 "fixed integrator steps per length L (the short tip segment: twice its share); 0: adaptive" },
+                 "fixed integrator steps per length L at Pbar 20 (scaled to the load and the tip segment); 0: adaptive" },
 
   [SK_CSV] = { "output", "csv", SKT_BOOL, SKU_NONE, 1, { 1, 1 }, 0, 0, 0, 0, { NULL }, SK_EDGE_ALL,
                "true", "write the load path results as CSV" },

@@ -369,18 +369,31 @@ static double condition_1norm(const double *J, int n)
 
 /* ---- the public solve ----------------------------------------------------- */
 
-/* The step table (params.c) is calibrated for Pbar <= 20. Beyond, the bending length of
- * the loaded fiber shrinks like 1/sqrt(Pbar), so the steps grow like sqrt(Pbar / 20) to
- * keep rk8pd's error where the table put it (docs/stability.md: at Pbar = 100 the
- * largest balance error of the 0 -> 100 path falls from 4.3e-6 to 2.5e-9). */
-#define TIP_STEP_FACTOR 2.0 /* tip segment steps per (steps x its length): tip_steps_for */
+#define TIP_STEP_FACTOR 2.0  /* tip segment steps per (steps x its length): tip_steps_for */
+#define STEP_TABLE_LOAD 20.0 /* the load the step table (params.c) is calibrated at */
+#define LOW_LOAD_MARGIN 1.15 /* on the sqrt law below STEP_TABLE_LOAD: scale_steps */
+#define MIN_STEPS 3          /* the table's own floor */
 
+/* The step table (params.c) is calibrated at Pbar = 20, its hardest load. The bending
+ * length of the loaded fiber goes like 1/sqrt(Pbar), and with it the step length that
+ * keeps rk8pd's error: the steps scale like sqrt(Pbar / 20), at any load. Above 20 that
+ * keeps the table's accuracy (docs/stability.md: at Pbar = 100 the largest balance error
+ * of the 0 -> 100 path fell from 4.3e-6 to 2.5e-9). Below, 15 % more than the law and
+ * never fewer than 3 steps: then, for every row of the table, the free cantilever's
+ * largest error over 0 < Pbar <= 20 (every 0.05) is the one at Pbar = 20, where the
+ * table put it (docs/accuracy.md); the paper's bristle at Pbar 4.52 takes 6 steps
+ * instead of 10. The count depends on the load only, so every solve at a load has the
+ * same discretisation, whatever the path that led there. */
 static void scale_steps(bristle_solver *w, double load)
 {
   if (w->base_steps <= 0)
     return;
-  double factor = fabs(load) > 20 ? sqrt(fabs(load) / 20) : 1.0;
-  w->steps = w->tip_steps = (int)ceil(w->base_steps * fmin(factor, 64.0));
+  double ratio = sqrt(fabs(load) / STEP_TABLE_LOAD);
+  double factor = ratio >= 1 ? fmin(ratio, 64.0) : fmin(LOW_LOAD_MARGIN * ratio, 1.0);
+  int steps = (int)ceil(w->base_steps * factor), floor_steps = MIN_STEPS;
+  if (floor_steps > w->base_steps)
+    floor_steps = w->base_steps;
+  w->steps = w->tip_steps = steps < floor_steps ? floor_steps : steps;
 }
 
 /* The step table was measured on a segment of length L: its accuracy is that of steps

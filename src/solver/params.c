@@ -14,8 +14,9 @@ typedef struct {
   int rk8pd_steps;
 } accuracy_row;
 
-/* Fixed rk8pd steps per segment meeting each tolerance (max error of tip, s1, xi and
- * F_N/max(1, Pbar)) for Pbar <= 20, worst of the free cantilever (one segment of
+/* Fixed rk8pd steps per length L at Pbar = 20 meeting each tolerance (max error of tip,
+ * s1, xi and F_N/max(1, Pbar)) for Pbar <= 20 (the solver scales them to the load and
+ * to the tip segment's length: equilibrium.c, scale_steps and tip_steps_for), worst of the free cantilever (one segment of
  * length 1, against the exact elastica) and the straight edge (docs/accuracy.md). The
  * fewest steps that meet it there; `bristle accuracy` (docs/accuracy.md, "Defaults from
  * the front") found no cheaper setting meeting 1e-8 on every scene, and cut 1e-4 to 3

@@ -29,8 +29,8 @@ struct bristle_solver {
   bristle_edge edge;
   bristle_solver_params params;
   double residual_tol;
-  int base_steps;  /* fixed steps per segment from the tolerance table (0: adaptive) */
-  int steps;       /* base_steps scaled to the load (scale_steps) */
+  int base_steps;  /* fixed steps at Pbar 20 (the table's, or params.steps; 0: adaptive) */
+  int steps;       /* base_steps scaled to the solve's load (scale_steps) */
   int tip_steps;   /* of the tip segment, fixed for a solve (tip_steps_for) */
 
   /* the problem being solved */
