@@ -13,6 +13,8 @@
 #include "solver/solver_impl.h"
 #include "testutil.h"
 
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -363,6 +365,97 @@ static void test_load_scaled_steps(void)
   }
 }
 
+/* The forward pass of the independent check (rod_forward.c, our adaptive Prince-Dormand
+ * 8(7)) against GSL's rk8pd driver at 1e-13 on the same forward rod (rod_forward_rhs):
+ * both segments of a solved equilibrium, from the clamp with its root moment and force.
+ * At the check's tolerance 1e-10 the state at the tip must agree to 1e-9, at 1e-12 to
+ * 1e-11, the strain energy included. */
+static void forward_state(const bristle_equilibrium *eq, double y[ROD_FORWARD_DIM])
+{
+  memset(y, 0, sizeof(double) * ROD_FORWARD_DIM);
+  y[5] = 1, y[9] = 1; /* d3 = e_z, d1 = e_x at the clamp */
+  memcpy(y + 6, eq->root_moment, 3 * sizeof(double));
+}
+
+static int forward_ours(const bristle_equilibrium *eq, double tol, double y[ROD_FORWARD_DIM],
+                        long *steps)
+{
+  rod_forward fw;
+  memcpy(fw.n, eq->root_force, sizeof fw.n);
+  rod_forward_control c = { .h = 0.1, .tol = tol };
+  double t = 0;
+  forward_state(eq, y);
+  int st = rod_forward_advance(&fw, &c, &t, eq->s1, y);
+  fw.n[0] = -eq->load, fw.n[1] = fw.n[2] = 0;
+  if (st == GSL_SUCCESS)
+    st = rod_forward_advance(&fw, &c, &t, 1.0, y);
+  *steps = c.steps + c.rejected;
+  return st == GSL_SUCCESS && t == 1.0 ? GSL_SUCCESS : GSL_EFAILED;
+}
+
+static int forward_gsl_at(const bristle_equilibrium *eq, double tol, double y[ROD_FORWARD_DIM])
+{
+  rod_forward fw;
+  memcpy(fw.n, eq->root_force, sizeof fw.n);
+  gsl_odeiv2_system sys = { rod_forward_rhs, rod_forward_jac, ROD_FORWARD_DIM, &fw };
+  gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-3, tol, tol);
+  double t = 0;
+  forward_state(eq, y);
+  int st = gsl_odeiv2_driver_apply(d, &t, eq->s1, y);
+  fw.n[0] = -eq->load, fw.n[1] = fw.n[2] = 0;
+  gsl_odeiv2_driver_reset(d);
+  if (st == GSL_SUCCESS)
+    st = gsl_odeiv2_driver_apply(d, &t, 1.0, y);
+  gsl_odeiv2_driver_free(d);
+  return st;
+}
+
+static double max_rel_diff(const double *a, const double *b)
+{
+  double d = 0;
+  for (int i = 0; i < ROD_FORWARD_DIM; i++)
+    d = fmax(d, fabs(a[i] - b[i]) / fmax(1.0, fabs(b[i])));
+  return d;
+}
+
+static void test_forward_integrator(void)
+{
+  static const double loads[] = { 0.5, 4.52, 20, 60 };
+  static const double tols[] = { 1e-10, 1e-12 };
+  bristle_solver *w = straight_solver(LBAR, 45 * DEG, NULL);
+  for (size_t k = 0; w && k < sizeof loads / sizeof loads[0]; k++) {
+    bristle_equilibrium eq;
+    if (!CHECK_MSG(bristle_equilibrium_continue(w, loads[k], &frictionless, &eq) == BRISTLE_OK,
+                   "forward integrator: equilibrium solved"))
+      continue;
+    double ref[ROD_FORWARD_DIM], y[ROD_FORWARD_DIM], g[ROD_FORWARD_DIM];
+    CHECK_MSG(forward_gsl_at(&eq, 1e-13, ref) == GSL_SUCCESS, "forward integrator: reference");
+    for (int t = 0; t < 2; t++) {
+      long steps = 0;
+      CHECK_MSG(forward_ours(&eq, tols[t], y, &steps) == GSL_SUCCESS &&
+                    forward_gsl_at(&eq, tols[t], g) == GSL_SUCCESS,
+                "forward integrator: integrated to the tip");
+      double ours = max_rel_diff(y, ref), gsl = max_rel_diff(g, ref);
+      printf("forward integrator, Pbar %5.2f, tol %.0e: %2ld steps, error %.2g (GSL's rk8pd "
+             "driver at the same tolerance: %.2g)\n", loads[k], tols[t], steps, ours, gsl);
+      /* as accurate as GSL's driver at the same tolerance, and within 10 tol up to
+       * Pbar 20 (beyond, the forward rod amplifies like exp(sqrt(Pbar))) */
+      CHECK_MSG(ours <= fmax(2 * gsl, 10 * tols[t]), "forward integrator: as accurate as GSL");
+      if (loads[k] <= 20)
+        CHECK_MSG(ours <= 10 * tols[t], "forward integrator: within 10 tol up to Pbar 20");
+    }
+  }
+  bristle_solver_free(w);
+  /* an interval that cannot be integrated is refused, not looped on */
+  rod_forward fw = { { 0, 0, 0 } };
+  rod_forward_control c = { .h = 0.1, .tol = 1e-10 };
+  double t = 1, y[ROD_FORWARD_DIM] = { 0 };
+  CHECK(rod_forward_advance(&fw, &c, &t, 0.5, y) == GSL_EINVAL);
+  y[6] = NAN;
+  t = 0;
+  CHECK(rod_forward_advance(&fw, &c, &t, 1.0, y) != GSL_SUCCESS);
+}
+
 static void test_shape(void)
 {
   bristle_solver *w = straight_solver(LBAR, 45 * DEG, NULL);
@@ -450,6 +543,7 @@ int main(void)
   test_steppers_agree();
   test_tip_segment_steps();
   test_load_scaled_steps();
+  test_forward_integrator();
   test_shape();
   test_monitor();
   return test_summary("test_equilibrium");

@@ -4,8 +4,8 @@
  * The shooting integrates from the tip to the clamp with fixed steps. Here the rod is
  * integrated the other way, from the clamp (r = 0, d3 = e_z, d1 = e_x) with the
  * solution's root moment and the piecewise-constant internal force, by an adaptive
- * rk8pd at a hundredth of the requested tolerance (check_tolerance) — a different path
- * and a different integrator. A solution is
+ * Prince-Dormand 8(7) at a hundredth of the requested tolerance (check_tolerance,
+ * rod_forward.c) — a different path and a different integrator. A solution is
  * trusted when this forward rod closes: zero tip moment, contact on the edge, the same
  * tip, unit tangent, and global force and moment balance of the external loads about
  * the root (-m(0) + r_c x F_c + r_tip x F_tip = 0) with the positions found here.
@@ -43,19 +43,13 @@ static double check_tolerance(double tolerance)
 
 int solver_check_init(bristle_solver *w)
 {
-  double tol = check_tolerance(w->params.tolerance);
-  w->fwd_sys = (gsl_odeiv2_system){ rod_forward_rhs, rod_forward_jac, FWD_DIM, &w->fwd };
-  w->fwd_driver = gsl_odeiv2_driver_alloc_y_new(&w->fwd_sys, gsl_odeiv2_step_rk8pd, 1e-3,
-                                                tol, tol);
-  return w->fwd_driver ? BRISTLE_OK : BRISTLE_ENOMEM;
+  for (int seg = 0; seg < 2; seg++)
+    w->fwd_control[seg] = (rod_forward_control){ .h = 0.1,
+                                                 .tol = check_tolerance(w->params.tolerance) };
+  return BRISTLE_OK;
 }
 
-void solver_check_free(bristle_solver *w)
-{
-  if (w->fwd_driver)
-    gsl_odeiv2_driver_free(w->fwd_driver);
-  w->fwd_driver = NULL;
-}
+void solver_check_free(bristle_solver *w) { (void)w; }
 
 static void store_sample(bristle_shape *sh, size_t k, double s, const double *y)
 {
@@ -77,21 +71,22 @@ static int forward_pass(bristle_solver *w, const bristle_equilibrium *eq, bristl
   int contact = eq->unknowns == 5;
   double s1 = contact ? eq->s1 : -1.0, t = 0.0;
   size_t n = shape ? shape->n : 0, k = 0;
-  gsl_odeiv2_driver_reset(w->fwd_driver);
   memcpy(y_contact, y, sizeof y);
   while (1) {
     double next_sample = k < n ? (double)k / (double)(n - 1) : 2.0;
     int at_contact = contact && t < s1 && s1 <= next_sample;
     double target = at_contact ? s1 : fmin(next_sample, 1.0);
     if (target > t) {
-      int status = gsl_odeiv2_driver_apply(w->fwd_driver, &t, target, y);
+      /* each segment keeps its own step: the tip segment carries the whole load and
+       * needs about half the root segment's (a shared one was rejected at every s1) */
+      int tip = contact && t >= s1;
+      int status = rod_forward_advance(&w->fwd, &w->fwd_control[tip], &t, target, y);
       if (status != GSL_SUCCESS)
         return BRISTLE_EFAIL;
     }
     if (at_contact) {
       memcpy(y_contact, y, sizeof y);
       w->fwd.n[0] = -eq->load, w->fwd.n[1] = 0, w->fwd.n[2] = 0;
-      gsl_odeiv2_driver_reset(w->fwd_driver);
       continue;
     }
     if (k < n)

@@ -39,6 +39,20 @@ int rod_jac(double t, const double y[], double *dfdy, double dfdt[], void *param
 int rod_forward_rhs(double t, const double y[], double dydt[], void *params);
 int rod_forward_jac(double t, const double y[], double *dfdy, double dfdt[], void *params);
 
+/* The check's adaptive Prince-Dormand 8(7) on the forward rod (rod_forward.c): h is
+ * the step to try next (carried between calls; <= 0: 0.1), tol the absolute and
+ * relative tolerance per component; steps and rejected count what was done. */
+typedef struct {
+  double h, tol;
+  long steps, rejected;
+} rod_forward_control;
+
+/* Integrate y from *t to t1 (>= *t); *t = t1 on success. GSL_SUCCESS, GSL_EINVAL,
+ * GSL_EFAILED (the step fell below 1e-14 or 100000 steps were not enough) or
+ * GSL_EBADFUNC (a non-finite value). */
+int rod_forward_advance(const rod_forward *fw, rod_forward_control *c, double *t, double t1,
+                        double y[ROD_FORWARD_DIM]);
+
 /* Integrator of one segment: a GSL stepper run either with a fixed number of steps
  * over tau in [0, 1] (the count is given per call: segments of one shot differ in
  * length) or adaptively to a tolerance; rk8pd with fixed steps (the default) runs

@@ -48,8 +48,7 @@ struct bristle_solver {
 
   /* independent forward integration (check.c) */
   rod_forward fwd;
-  gsl_odeiv2_system fwd_sys;
-  gsl_odeiv2_driver *fwd_driver;
+  rod_forward_control fwd_control[2]; /* root, tip segment: steps carried between checks */
 
   /* the last Jacobian evaluated exactly (mr_fdf), at a point of the solve in progress:
    * hybridsj leaves something else in its J (its factors), not the Jacobian */

@@ -1,0 +1,144 @@
+/*
+ * rod_forward.c — the integrator of the independent check: the forward rod (rod.h,
+ * y = (r, d3, m, d1, U) from the clamp toward the tip) with an adaptive Prince–Dormand
+ * 8(7) step, the error of each step estimated by the embedded 7th-order solution.
+ *
+ * The check must stay independent of the shooting it verifies: it runs the other way
+ * (from the clamp, with the solution's root moment and force), with its own step sizes
+ * chosen by error control at a tolerance a hundred times tighter (check.c), instead of
+ * the shooting's fixed steps. Until 2026-12-18 it ran GSL's rk8pd driver; the same
+ * tableau and the same kind of standard control, with the right-hand side inlined,
+ * cost less (docs/performance.md): GSL's step calls it through a function pointer per
+ * stage, over heap vectors of run-time length, and evaluates one more per step.
+ *
+ *   rod_forward_control c = { .h = 0.1, .tol = 1e-10 };
+ *   rod_forward_advance(&fw, &c, &t, s1, y);   // t -> s1, c.h carried to the next call
+ *
+ * Control, per accepted step: err = max_i |e_i| / (tol (1 + |y_i|)) over the 13
+ * components (GSL's y_new control: absolute and relative tolerance tol); err > 1
+ * rejects the step and shrinks h by max(0.2, 0.9 err^(-1/8)); err < 0.5 grows the next
+ * one by min(5, 0.9 err^(-1/9)) (GSL's exponents: the step's order, and one more). A step that ends the interval is cut to land on it and
+ * does not set the next h.
+ */
+#include "solver/rod.h"
+#include "solver/rk8pd_tableau.h"
+
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <string.h>
+
+#define FORWARD_MAX_STEPS 100000
+#define FORWARD_MIN_H 1e-14
+
+#define NV ROD_FORWARD_DIM
+
+static inline void cross3(const double *a, const double *b, double *c)
+{
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* rod_forward_rhs (rod.c), inlined: r' = d3, d3' = m x d3, m' = n x d3, d1' = m x d1,
+ * U' = |m|^2 / 2 */
+static inline __attribute__((always_inline)) void rhs(const double *n, const double *x,
+                                                      double *k)
+{
+  const double *d3 = x + 3, *m = x + 6, *d1 = x + 9;
+  k[0] = d3[0], k[1] = d3[1], k[2] = d3[2];
+  cross3(m, d3, k + 3);
+  cross3(n, d3, k + 6);
+  cross3(m, d1, k + 9);
+  k[12] = 0.5 * (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+}
+
+/* One step of length h from x: x_new and the embedded error estimate. */
+static void step(const double *n, const double *x, double h, double *x_new, double *err)
+{
+  double k[13][NV], xt[NV];
+#define STAGE(s, sum)                                                                          \
+  do {                                                                                         \
+    for (int i = 0; i < NV; i++)                                                               \
+      xt[i] = x[i] + h * (sum);                                                                \
+    rhs(n, xt, k[s]);                                                                          \
+  } while (0)
+#define K(s) k[s][i]
+  rhs(n, x, k[0]);
+  STAGE(1, b21 * K(0));
+  STAGE(2, b3[0] * K(0) + b3[1] * K(1));
+  STAGE(3, b4[0] * K(0) + b4[2] * K(2));
+  STAGE(4, b5[0] * K(0) + b5[2] * K(2) + b5[3] * K(3));
+  STAGE(5, b6[0] * K(0) + b6[3] * K(3) + b6[4] * K(4));
+  STAGE(6, b7[0] * K(0) + b7[3] * K(3) + b7[4] * K(4) + b7[5] * K(5));
+  STAGE(7, b8[0] * K(0) + b8[3] * K(3) + b8[4] * K(4) + b8[5] * K(5) + b8[6] * K(6));
+  STAGE(8, b9[0] * K(0) + b9[3] * K(3) + b9[4] * K(4) + b9[5] * K(5) + b9[6] * K(6) +
+               b9[7] * K(7));
+  STAGE(9, b10[0] * K(0) + b10[3] * K(3) + b10[4] * K(4) + b10[5] * K(5) + b10[6] * K(6) +
+               b10[7] * K(7) + b10[8] * K(8));
+  STAGE(10, b11[0] * K(0) + b11[3] * K(3) + b11[4] * K(4) + b11[5] * K(5) + b11[6] * K(6) +
+                b11[7] * K(7) + b11[8] * K(8) + b11[9] * K(9));
+  STAGE(11, b12[0] * K(0) + b12[3] * K(3) + b12[4] * K(4) + b12[5] * K(5) + b12[6] * K(6) +
+                b12[7] * K(7) + b12[8] * K(8) + b12[9] * K(9) + b12[10] * K(10));
+  STAGE(12, b13[0] * K(0) + b13[3] * K(3) + b13[4] * K(4) + b13[5] * K(5) + b13[6] * K(6) +
+                b13[7] * K(7) + b13[8] * K(8) + b13[9] * K(9) + b13[10] * K(10) +
+                b13[11] * K(11));
+  for (int i = 0; i < NV; i++) {
+    const double s8 = Abar[0] * K(0) + Abar[5] * K(5) + Abar[6] * K(6) + Abar[7] * K(7) +
+                      Abar[8] * K(8) + Abar[9] * K(9) + Abar[10] * K(10) + Abar[11] * K(11) +
+                      Abar[12] * K(12);
+    const double s7 = A7[0] * K(0) + A7[5] * K(5) + A7[6] * K(6) + A7[7] * K(7) +
+                      A7[8] * K(8) + A7[9] * K(9) + A7[10] * K(10) + A7[11] * K(11);
+    x_new[i] = x[i] + h * s8;
+    err[i] = h * (s7 - s8);
+  }
+#undef STAGE
+#undef K
+}
+
+/* max over the components of |e| / (tol (1 + |y|)); NaN when a value is not finite
+ * (fmax alone would drop a NaN) */
+static double error_ratio(const double *x, const double *e, double tol)
+{
+  double r = 0;
+  for (int i = 0; i < NV; i++) {
+    double q = fabs(e[i]) / (tol * (1.0 + fabs(x[i])));
+    if (!isfinite(q) || !isfinite(x[i]))
+      return NAN;
+    r = fmax(r, q);
+  }
+  return r;
+}
+
+
+int rod_forward_advance(const rod_forward *fw, rod_forward_control *c, double *t, double t1,
+                        double y[ROD_FORWARD_DIM])
+{
+  if (!(t1 >= *t) || !(c->tol > 0))
+    return GSL_EINVAL;
+  double x[NV], xn[NV], e[NV];
+  memcpy(x, y, sizeof x);
+  double h = c->h > 0 ? c->h : 0.1;
+  for (int k = 0; *t < t1; k++) {
+    if (k >= FORWARD_MAX_STEPS || !(h >= FORWARD_MIN_H))
+      return GSL_EFAILED;
+    int last = *t + h >= t1;
+    double hs = last ? t1 - *t : h;
+    step(fw->n, x, hs, xn, e);
+    double err = error_ratio(xn, e, c->tol);
+    if (!isfinite(err))
+      return GSL_EBADFUNC;
+    if (err > 1) {
+      h = hs * fmax(0.2, 0.9 * pow(err, -1.0 / 8));
+      c->rejected++;
+      continue;
+    }
+    memcpy(x, xn, sizeof x);
+    *t = last ? t1 : *t + hs;
+    c->steps++;
+    if (!last)
+      h = err < 0.5 ? hs * fmin(5.0, 0.9 * pow(err, -1.0 / 9)) : hs;
+  }
+  c->h = h;
+  memcpy(y, x, sizeof x);
+  return GSL_SUCCESS;
+}
