@@ -37,23 +37,16 @@
 #define EVENT_MAX_ITER 100
 #define RETRACT_FRACTION 1e-5  /* of the largest load: the end of a retraction cascade */
 
-/* the calling thread's CPU time: cases of a sweep may run on several threads at once
- * (bristle run --jobs), and the process clock would count them all */
-static double cpu_seconds(void)
+/* The cycle's time is the calling thread's CPU time: cases of a sweep may run on several
+ * threads at once (bristle run --jobs), and the process clock would count them all. An
+ * increment's is elapsed time: the thread CPU clock is a system call (about 1.5 us on
+ * this machine's kernel; two per increment were 10 % of a 100 + 100 cycle), the
+ * monotonic clock is read in user space (vDSO) in about 20 ns. On a thread that has
+ * its core (bristle run --jobs <= cores) the two agree. */
+static double clock_seconds(clockid_t clock)
 {
   struct timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* Elapsed time, for one increment. The thread CPU clock is a system call (about 1.5 us
- * on this machine's kernel; two per increment were 10 % of a 100 + 100 cycle); the
- * monotonic clock is read in user space (vDSO) in about 20 ns. On a thread that has its
- * core (bristle run --jobs <= cores) the two agree. */
-static double elapsed_seconds(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(clock, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -85,7 +78,7 @@ const char *bristle_point_kind_name(bristle_point_kind k)
   return (unsigned)k < 4 ? names[k] : "unknown";
 }
 
-/* Grow an array of `size`-byte items to hold one more. */
+/* Grow an array of `size`-byte items to hold `want`. */
 static int reserve_for(void **items, size_t want, size_t *cap, size_t size)
 {
   if (want <= *cap)
@@ -98,6 +91,7 @@ static int reserve_for(void **items, size_t want, size_t *cap, size_t size)
   return BRISTLE_OK;
 }
 
+/* Grow an array of `size`-byte items to hold one more. */
 static int reserve(void **items, size_t n, size_t *cap, size_t size)
 {
   if (n < *cap)
@@ -612,7 +606,7 @@ static int record_step(tracer *t, size_t k, int halvings, double ts)
     return BRISTLE_ENOMEM;
   c->steps[c->n++] = (bristle_step){ .index = (int)k, .phase = t->phase, .state = t->state,
                                      .eq = t->cur, .halvings = halvings, .slips = t->events,
-                                     .time_s = elapsed_seconds() - ts };
+                                     .time_s = clock_seconds(CLOCK_MONOTONIC) - ts };
   return BRISTLE_OK;
 }
 
@@ -643,7 +637,7 @@ int bristle_cycle_run_hooked(bristle_solver *w, const double *pbar, size_t nload
   for (size_t k = 0; k < nloads; k++)
     if (!isfinite(pbar[k]))
       return BRISTLE_EINVAL;
-  double t0 = cpu_seconds();
+  double t0 = clock_seconds(CLOCK_THREAD_CPUTIME_ID);
   /* one row per increment, and the path's few more (events, slip ends): sized once, so
    * the arrays are not copied as they grow (a realloc chain touched twice the memory) */
   if (reserve_for((void **)&cyc->steps, cyc->n + nloads, &cyc->capacity, sizeof *cyc->steps) ||
@@ -663,7 +657,7 @@ int bristle_cycle_run_hooked(bristle_solver *w, const double *pbar, size_t nload
            nloads);
       break;
     }
-    double ts = elapsed_seconds();
+    double ts = clock_seconds(CLOCK_MONOTONIC);
     t.step = (int)k;
     t.phase = k ? phase_of(pbar[k - 1], pbar[k]) : BRISTLE_PHASE_START;
     t.events = 0;
@@ -684,6 +678,6 @@ int bristle_cycle_run_hooked(bristle_solver *w, const double *pbar, size_t nload
       hooks->progress(cyc, nloads, hooks->ctx);
   }
   bristle_cycle_energy(cyc, &cyc->energy);
-  cyc->time_s = cpu_seconds() - t0;
+  cyc->time_s = clock_seconds(CLOCK_THREAD_CPUTIME_ID) - t0;
   return cyc->failed;
 }

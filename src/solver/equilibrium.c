@@ -401,8 +401,8 @@ static void scale_steps(bristle_solver *w, double load)
  * segment is only 1 - s1 long (0.07 L on the paper's bristle), and the same step
  * length would need ceil(steps (1 - s1)) of them. Twice that: at Pbar = 100 the tip
  * segment carries the whole load over 0.3 L, and with 1.25 times the balance check
- * rose from 2.4e-9 to 8.7e-9 of its 1e-8 limit (docs/accuracy.md); on the paper's
- * bristle it is 2 steps where 10 were taken, a fifth of a cycle's time. The count is
+ * rose from 2.4e-9 to 8.7e-9 of its 1e-8 limit (docs/model.md §5); on the paper's
+ * bristle it is 2 steps where 10 were taken, about a quarter of a cycle's time. The count is
  * fixed for a whole solve, from the starting guess, so the residual stays a smooth
  * function of the unknowns. */
 static int tip_steps_for(const bristle_solver *w, double s1)
