@@ -14,10 +14,15 @@ packages=(
 )
 # Optional, not installed here: ffmpeg (MP4/GIF from the frames; runs without it).
 
-# --ci: also the tools .ci/run needs beyond the test suite (fuzzing and valgrind)
-if [ "${1:-}" = "--ci" ]; then
-  packages+=(clang libclang-rt-14-dev valgrind)
-fi
+# --ci: also the tools .ci/run needs beyond the test suite (fuzzing and valgrind);
+# --bench: also the SciPy peer bench/run.sh times beside bristle (docs/performance.md)
+for arg in "$@"; do
+  case "$arg" in
+    --ci) packages+=(clang libclang-rt-14-dev valgrind) ;;
+    --bench) packages+=(python3-scipy) ;;
+    *) echo "setup: unknown option '$arg' (--ci, --bench)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do
