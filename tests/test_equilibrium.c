@@ -397,7 +397,7 @@ static int forward_gsl_at(const bristle_equilibrium *eq, double tol, double y[RO
 {
   rod_forward fw;
   memcpy(fw.n, eq->root_force, sizeof fw.n);
-  gsl_odeiv2_system sys = { rod_forward_rhs, rod_forward_jac, ROD_FORWARD_DIM, &fw };
+  gsl_odeiv2_system sys = { rod_forward_rhs, NULL, ROD_FORWARD_DIM, &fw }; /* rk8pd: no Jacobian */
   gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-3, tol, tol);
   double t = 0;
   forward_state(eq, y);

@@ -9,8 +9,8 @@
  *     f = rho F_N, or held at its xi), so f is not trivially 0;
  *   - with friction, also the cycle's hysteresis H (bristle_cycle_run) and the critical
  *     coefficient mu_cr (bristle_critical_mu) over the scene's load path.
- * Grid: rk4 and rk8pd with fixed steps (per length L at Pbar 20, scaled by the solver), the adaptive rkf45 rkck rk8pd
- * msadams msbdf bsimp at 1e-3 .. 1e-12, and the default table (rk8pd, steps from
+ * Grid: rk4 and rk8pd with fixed steps (per length L at Pbar 20, scaled by the
+ * solver), the adaptive rkf45 rkck rk8pd msadams msbdf bsimp at 1e-3 .. 1e-12, and the default table (rk8pd, steps from
  * bristle_solver_params_for_tolerance) at 1e-4 .. 1e-14.
  * Reference: the exact elastica for an edge-free scene; otherwise rk8pd with 128 fixed
  * steps and Newton to 1e-14, verified against adaptive rkck at 1e-13 (refused, exit 3,

@@ -20,12 +20,6 @@
 
 #define FWD_DIM ROD_FORWARD_DIM
 
-static inline void cross(const double a[3], const double b[3], double c[3])
-{
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
 static double dist(const double a[3], const double b[3])
 {
   return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
@@ -48,8 +42,6 @@ int solver_check_init(bristle_solver *w)
                                                  .tol = check_tolerance(w->params.tolerance) };
   return BRISTLE_OK;
 }
-
-void solver_check_free(bristle_solver *w) { (void)w; }
 
 static void store_sample(bristle_shape *sh, size_t k, double s, const double *y)
 {
@@ -116,8 +108,8 @@ int solver_check(bristle_solver *w, const bristle_equilibrium *eq, double *balan
   for (int i = 0; i < 3; i++)
     Fc[i] = eq->root_force[i] - Ftip[i];
   /* global moment balance about the root, with the forward positions */
-  cross(yc, Fc, t1);
-  cross(yt, Ftip, t2);
+  rod_cross(yc, Fc, t1);
+  rod_cross(yt, Ftip, t2);
   for (int i = 0; i < 3; i++) {
     M[i] = eq->root_moment[i] - (contact ? t1[i] : 0.0) - t2[i];
     err = fmax(err, fabs(M[i]) / scale);

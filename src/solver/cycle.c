@@ -91,18 +91,10 @@ static int reserve_for(void **items, size_t want, size_t *cap, size_t size)
   return BRISTLE_OK;
 }
 
-/* Grow an array of `size`-byte items to hold one more. */
+/* Grow an array of `size`-byte items to hold one more (doubling). */
 static int reserve(void **items, size_t n, size_t *cap, size_t size)
 {
-  if (n < *cap)
-    return BRISTLE_OK;
-  size_t c = *cap ? 2 * *cap : 64;
-  void *p = realloc(*items, c * size);
-  if (!p)
-    return BRISTLE_ENOMEM;
-  *items = p;
-  *cap = c;
-  return BRISTLE_OK;
+  return n < *cap ? BRISTLE_OK : reserve_for(items, *cap ? 2 * *cap : 64, cap, size);
 }
 
 /* The tracer: where the path is now, and what it has recorded. */

@@ -22,12 +22,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static inline void cross(const double a[3], const double b[3], double c[3])
-{
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
 static inline double dot(const double a[3], const double b[3])
 {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -66,7 +60,7 @@ static int contact_force(const bristle_solver *w, const double *u, const double 
   double FN = u[3], f = slide ? w->spec.friction_ratio * u[3] : u[4];
   double n1[3], dn1[3], wv[3], nu[3];
   bristle_edge_eval(&w->edge, xi, NULL, n1, dn1);
-  cross(n1, d3c, wv);
+  rod_cross(n1, d3c, wv);
   double wn = norm(wv);
   if (!(wn > 1e-12))
     return GSL_EDOM; /* fiber tangent along the edge: F_N direction undefined */
@@ -77,9 +71,9 @@ static int contact_force(const bristle_solver *w, const double *u, const double 
   *xi_out = xi;
   for (int j = 0; j < ncols; j++) {
     double dw[3], t[3], dnu[3];
-    cross(n1, dd3c[j], dw);
+    rod_cross(n1, dd3c[j], dw);
     if (slide && j == 4) {
-      cross(dn1, d3c, t);
+      rod_cross(dn1, d3c, t);
       for (int i = 0; i < 3; i++)
         dw[i] += t[i];
     }
@@ -566,7 +560,7 @@ static int fill_state(bristle_solver *w, const double *u, const double *J, brist
     eq->f = slide ? w->spec.friction_ratio * u[3] : u[4];
     double n1[3], wv[3];
     bristle_edge_eval(&w->edge, eq->xi, NULL, n1, NULL);
-    cross(n1, w->trace.y_contact + 3, wv);
+    rod_cross(n1, w->trace.y_contact + 3, wv);
     double wn = norm(wv);
     for (int i = 0; i < 3; i++) {
       eq->contact[i] = w->trace.y_contact[i] - y[i];
@@ -630,7 +624,7 @@ void bristle_equilibrium_unloaded(const bristle_solver *w, bristle_equilibrium *
     eq->contact[2] = w->edge.lbar;
     bristle_edge_eval(&w->edge, 0.0, NULL, eq->edge_tangent, NULL);
     double ez[3] = { 0, 0, 1 }, wv[3];
-    cross(eq->edge_tangent, ez, wv);
+    rod_cross(eq->edge_tangent, ez, wv);
     double wn = norm(wv);
     for (int i = 0; i < 3; i++)
       eq->normal[i] = wv[i] / wn;
@@ -686,7 +680,6 @@ void bristle_solver_free(bristle_solver *w)
     if (w->newton[c])
       gsl_multiroot_fdfsolver_free(w->newton[c]);
   }
-  solver_check_free(w);
   free(w);
 }
 

@@ -16,8 +16,9 @@ typedef struct {
 
 /* Fixed rk8pd steps per length L at Pbar = 20 meeting each tolerance (max error of tip,
  * s1, xi and F_N/max(1, Pbar)) for Pbar <= 20 (the solver scales them to the load and
- * to the tip segment's length: equilibrium.c, scale_steps and tip_steps_for), worst of the free cantilever (one segment of
- * length 1, against the exact elastica) and the straight edge (docs/accuracy.md). The
+ * to the tip segment's length: equilibrium.c, scale_steps and tip_steps_for), worst of
+ * the free cantilever (one segment of length 1, against the exact elastica) and the
+ * straight edge (docs/accuracy.md). The
  * fewest steps that meet it there; `bristle accuracy` (docs/accuracy.md, "Defaults from
  * the front") found no cheaper setting meeting 1e-8 on every scene, and cut 1e-4 to 3
  * steps (7.8e-6 worst) and 1e-12 to 32 (2.2e-13 worst). At least 3 steps (2 meet 1e-2,

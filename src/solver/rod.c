@@ -7,13 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static inline void cross(const double a[3], const double b[3], double c[3])
-{
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* dy/dtau = -ell f(y), and the variational equations of every tangent column. */
 int rod_rhs(double t, const double y[], double dydt[], void *params)
 {
@@ -21,8 +14,8 @@ int rod_rhs(double t, const double y[], double dydt[], void *params)
   const rod_segment *seg = params;
   const double *d3 = y + 3, *m = y + 6;
   double ell = seg->ell, mxd[3], nxd[3];
-  cross(m, d3, mxd);
-  cross(seg->n, d3, nxd);
+  rod_cross(m, d3, mxd);
+  rod_cross(seg->n, d3, nxd);
   for (int i = 0; i < 3; i++) {
     dydt[i] = -ell * d3[i];
     dydt[3 + i] = -ell * mxd[i];
@@ -33,10 +26,10 @@ int rod_rhs(double t, const double y[], double dydt[], void *params)
     double *out = dydt + ROD_NSTATE * (j + 1);
     const double *dd3 = dy + 3, *dm = dy + 6;
     double a[3], b[3], c[3], e[3], de = seg->dell[j];
-    cross(dm, d3, a);
-    cross(m, dd3, b);
-    cross(seg->dn[j], d3, c);
-    cross(seg->n, dd3, e);
+    rod_cross(dm, d3, a);
+    rod_cross(m, dd3, b);
+    rod_cross(seg->dn[j], d3, c);
+    rod_cross(seg->n, dd3, e);
     for (int i = 0; i < 3; i++) {
       out[i] = -ell * dd3[i] - de * d3[i];
       out[3 + i] = -ell * (a[i] + b[i]) - de * mxd[i];
@@ -95,37 +88,11 @@ int rod_jac(double t, const double y[], double *dfdy, double dfdt[], void *param
   return GSL_SUCCESS;
 }
 
-/* Forward in s from the clamp: r' = d3, d3' = m x d3, m' = n x d3, d1' = m x d1. */
+/* Forward in s from the clamp (rod_forward_derivs), for GSL's drivers. */
 int rod_forward_rhs(double t, const double y[], double dydt[], void *params)
 {
   (void)t;
-  const rod_forward *fw = params;
-  const double *d3 = y + 3, *m = y + 6, *d1 = y + 9;
-  for (int i = 0; i < 3; i++)
-    dydt[i] = d3[i];
-  cross(m, d3, dydt + 3);
-  cross(fw->n, d3, dydt + 6);
-  cross(m, d1, dydt + 9);
-  dydt[12] = 0.5 * (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]); /* strain energy density */
-  return GSL_SUCCESS;
-}
-
-int rod_forward_jac(double t, const double y[], double *dfdy, double dfdt[], void *params)
-{
-  (void)t;
-  const rod_forward *fw = params;
-  const size_t dim = ROD_FORWARD_DIM;
-  const double *d3 = y + 3, *m = y + 6, *d1 = y + 9;
-  memset(dfdy, 0, sizeof(double) * dim * dim);
-  memset(dfdt, 0, sizeof(double) * dim);
-  add_identity(dfdy, dim, 0, 3, 1.0);
-  add_skew(dfdy, dim, 3, 3, 1.0, m);
-  add_skew(dfdy, dim, 3, 6, -1.0, d3);
-  add_skew(dfdy, dim, 6, 3, 1.0, fw->n);
-  add_skew(dfdy, dim, 9, 9, 1.0, m);
-  add_skew(dfdy, dim, 9, 6, -1.0, d1);
-  for (int i = 0; i < 3; i++)
-    dfdy[12 * dim + 6 + i] = m[i];
+  rod_forward_derivs(((const rod_forward *)params)->n, y, dydt);
   return GSL_SUCCESS;
 }
 

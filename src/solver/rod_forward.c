@@ -17,8 +17,8 @@
  * Control, per accepted step: err = max_i |e_i| / (tol (1 + |y_i|)) over the 13
  * components (GSL's y_new control: absolute and relative tolerance tol); err > 1
  * rejects the step and shrinks h by max(0.2, 0.9 err^(-1/8)); err < 0.5 grows the next
- * one by min(5, 0.9 err^(-1/9)) (GSL's exponents: the step's order, and one more). A step that ends the interval is cut to land on it and
- * does not set the next h.
+ * one by min(5, 0.9 err^(-1/9)) (GSL's exponents: the step's order, and one more). A
+ * step that ends the interval is cut to land on it and does not set the next h.
  */
 #include "solver/rod.h"
 #include "solver/rk8pd_tableau.h"
@@ -32,26 +32,6 @@
 
 #define NV ROD_FORWARD_DIM
 
-static inline void cross3(const double *a, const double *b, double *c)
-{
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-/* rod_forward_rhs (rod.c), inlined: r' = d3, d3' = m x d3, m' = n x d3, d1' = m x d1,
- * U' = |m|^2 / 2 */
-static inline __attribute__((always_inline)) void rhs(const double *n, const double *x,
-                                                      double *k)
-{
-  const double *d3 = x + 3, *m = x + 6, *d1 = x + 9;
-  k[0] = d3[0], k[1] = d3[1], k[2] = d3[2];
-  cross3(m, d3, k + 3);
-  cross3(n, d3, k + 6);
-  cross3(m, d1, k + 9);
-  k[12] = 0.5 * (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
-}
-
 /* One step of length h from x: x_new and the embedded error estimate. */
 static void step(const double *n, const double *x, double h, double *x_new, double *err)
 {
@@ -60,10 +40,10 @@ static void step(const double *n, const double *x, double h, double *x_new, doub
   do {                                                                                         \
     for (int i = 0; i < NV; i++)                                                               \
       xt[i] = x[i] + h * (sum);                                                                \
-    rhs(n, xt, k[s]);                                                                          \
+    rod_forward_derivs(n, xt, k[s]);                                                         \
   } while (0)
 #define K(s) k[s][i]
-  rhs(n, x, k[0]);
+  rod_forward_derivs(n, x, k[0]);
   STAGE(1, b21 * K(0));
   STAGE(2, b3[0] * K(0) + b3[1] * K(1));
   STAGE(3, b4[0] * K(0) + b4[2] * K(2));

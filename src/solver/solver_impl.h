@@ -76,6 +76,5 @@ int solver_follow_ratio(bristle_solver *w, double load, double from, double to,
  * contact measured by the forward pass (either may be NULL). */
 int solver_check(bristle_solver *w, const bristle_equilibrium *eq, double *balance_error,
                  double *energy, double *contact_cos);
-void solver_check_free(bristle_solver *w);
 
 #endif
